@@ -61,9 +61,11 @@ class SimulationConfig:
     sidelap: float = 0.6
     heading_deg: float = 0.0
     yaw_jitter_deg: float = 2.0
-    tilt_jitter_deg: float = 1.5
+    tilt_jitter_deg: float = 0.5
     wobble_m: float = 1.0
     frame_interval_s: float = 2.0
+    waypoints: Optional[tuple] = None  # ((x, y), ...) metres from the scene centre; replaces the lawnmower
+    frame_spacing_m: Optional[float] = None  # along-path frame spacing; default from forward_overlap
     # scene
     terrain_relief_m: float = 3.0
     buildings: int = 40
@@ -238,6 +240,29 @@ def plan_lawnmower(cfg: SimulationConfig, cam: Camera, rng: np.random.Generator)
             line.append(li)
     xy = np.array(xy) + wobble
     return xy, np.array(yaw), np.array(line), gsd
+
+
+def plan_waypoints(cfg: SimulationConfig, cam: Camera, rng: np.random.Generator):
+    """Camera centres along an arbitrary polyline of waypoints, heading along the path; line = segment."""
+    pts = np.asarray(cfg.waypoints, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 2:
+        raise InputError(f"waypoints must be at least two (x, y) pairs, got {cfg.waypoints!r}")
+    if cfg.altitude <= 0:
+        raise InputError(f"flying altitude must be positive, got {cfg.altitude}")
+    gsd = cfg.altitude / cam.fx
+    spacing = cfg.frame_spacing_m or cam.height * gsd * (1.0 - cfg.forward_overlap)
+    if not spacing > 0:
+        raise InputError(f"frame spacing must be positive, got {spacing}")
+    seg = np.diff(pts, axis=0)
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    if not (seg_len > 0).all():
+        raise InputError("consecutive waypoints must differ")
+    cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+    s = np.arange(0.0, cum[-1] + 1e-9, spacing)
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
+    xy = pts[k] + seg[k] * ((s - cum[k]) / seg_len[k])[:, None]
+    yaw = np.degrees(np.arctan2(seg[k, 0], seg[k, 1])) % 360.0
+    return xy + _ar1(rng, len(xy), cfg.wobble_m, rho=0.8), yaw, k, gsd
 
 
 # procedural scene -----------------------------------------------------------------------------
@@ -610,9 +635,8 @@ def render_frame(scene: Scene, cam: Camera, rays: np.ndarray, R: np.ndarray, C: 
             zz = cz + tn * ds[..., 2]
             wr = wall_rgb[r0:r1, c0:c1]
             wr[wall] = _facade(b, face[wall], along[wall], zz[wall])
-    x = (cx + t * d[..., 0]).astype(np.float32)
-    y = (cy + t * d[..., 1]).astype(np.float32)
-    col, row = scene.tex_grid.to_pixel(x, y)
+    # world coordinates stay float64: float32 has a 0.5 m step at UTM northings
+    col, row = scene.tex_grid.to_pixel(cx + t * d[..., 0], cy + t * d[..., 1])
     rgb = cv2.remap(scene.texture, col.astype(np.float32), row.astype(np.float32), cv2.INTER_LINEAR,
                     borderMode=cv2.BORDER_CONSTANT, borderValue=(0, 0, 0)).astype(np.float32)
     walls = kind == WALL
@@ -721,7 +745,7 @@ def run_simulation(config: SimulationConfig, out_dir, monitor: Optional[Monitor]
     out_dir = Path(out_dir)
     rng = np.random.default_rng(cfg.seed)
     cam = make_camera(cfg)
-    plan_xy, yaw, line, gsd = plan_lawnmower(cfg, cam, rng)
+    plan_xy, yaw, line, gsd = (plan_waypoints if cfg.waypoints else plan_lawnmower)(cfg, cam, rng)
     scene, origin = build_scene(cfg, cam, plan_xy, rng, gsd)
     if max(scene.texture.shape[:2]) >= 32000:
         raise InputError(f"scene texture of {scene.texture.shape[1]}x{scene.texture.shape[0]} px is too "
@@ -768,9 +792,13 @@ def _target_observations(scene, cam, pose, R, C, t, kind):
         return []
     pc = (scene.targets - C) @ R
     uv = cam.project(pc)
+    # beyond the field of view the distortion polynomial folds back into the image: reject
+    fov_x, fov_y = 0.6 * cam.width / cam.fx, 0.6 * cam.height / cam.fy
     out = []
     for k, (u, v) in enumerate(uv):
-        if not (3 <= u < cam.width - 3 and 3 <= v < cam.height - 3) or pc[k, 2] <= 0:
+        if pc[k, 2] <= 0 or abs(pc[k, 0] / pc[k, 2]) > fov_x or abs(pc[k, 1] / pc[k, 2]) > fov_y:
+            continue
+        if not (3 <= u < cam.width - 3 and 3 <= v < cam.height - 3):
             continue
         iu, iv = int(round(u)), int(round(v))
         dist = np.linalg.norm(scene.targets[k] - C)

@@ -16,7 +16,7 @@ from uavmosaic.core.progress import Monitor
 from uavmosaic.core.quality import displacement_field
 from uavmosaic.core import simulate as sim
 
-SMALL = dict(width=480, height=360, lines=2, frames_per_line=5, buildings=8, seed=3)
+SMALL = dict(width=480, height=360, lines=2, frames_per_line=5, buildings=8, seed=3, altitude=40.0)
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +48,7 @@ def test_exif_and_xmp_carry_noisy_gps_and_attitude(flight):
         assert math.hypot(x - pose.gps_centre[0], y - pose.gps_centre[1]) < 0.05
         err = math.hypot(x - pose.centre[0], y - pose.centre[1])
         assert 0.0 < err < 8.0
-        assert abs(meta.relative_alt - 80.0) < 3.0 and abs(meta.gps_alt - pose.gps_centre[2]) < 0.01
+        assert abs(meta.relative_alt - 40.0) < 3.0 and abs(meta.gps_alt - pose.gps_centre[2]) < 0.01
         assert abs(meta.gimbal_pitch + 90.0) < 6.0
         assert abs(((meta.gimbal_yaw - pose.yaw) + 180) % 360 - 180) < 3.0
         assert meta.make == "UAV Mosaic" and meta.focal_mm > 0 and meta.focal_35mm > 0
@@ -102,7 +102,7 @@ def test_frame_reprojected_with_true_pose_matches_truth_ortho(flight):
         assert field.dx.size >= 15
         rms.append(field.rmse())
         assert abs(np.median(field.dx)) < 0.3 and abs(np.median(field.dy)) < 0.3
-    assert max(rms) < 1.0, rms
+    assert max(rms) < 0.5, rms
 
 
 def test_gcp_targets_are_where_the_truth_projects_them(flight):
@@ -116,7 +116,7 @@ def test_gcp_targets_are_where_the_truth_projects_them(flight):
         cv2.cornerSubPix(grey, corner, (3, 3), (-1, -1),
                          (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 50, 0.001))
         errors.append(np.hypot(*(corner[0, 0] - [u, v])))
-    assert len(errors) >= 10
+    assert len(errors) >= 5
     assert np.median(errors) < 0.5, errors
 
 

@@ -1,0 +1,95 @@
+"""Pairwise matching: sequence window of n neighbours plus GPS-nearest frames of other lines,
+Lowe's ratio test, RANSAC model fit, depth-disparity filter and pairwise confidence."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Set, Tuple
+
+import cv2
+import numpy as np
+from scipy.spatial import cKDTree
+
+from . import disparity, transforms
+from .features import BINARY, Features
+
+
+@dataclass(frozen=True)
+class MatchConfig:
+    model: str = "similarity"
+    neighbours: int = 7
+    ratio: float = 0.75
+    ransac_px: float = 3.0
+    disparity_px: Optional[float] = None
+    min_inliers: int = 15
+    method: str = "sift"
+
+
+@dataclass(frozen=True)
+class PairMatch:
+    """A verified pair: transform mapping points of frame j into frame i (undistorted pixels)."""
+
+    i: int
+    j: int
+    transform: np.ndarray
+    src: np.ndarray
+    dst: np.ndarray
+    matches: int
+    inliers: int
+    confidence: float
+    removed_by_disparity: int
+    residual_px: float
+    disparity_at: np.ndarray
+    disparity: np.ndarray
+
+
+def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
+                    xy: Optional[np.ndarray], radius: Optional[float]) -> List[Tuple[int, int]]:
+    """Z = {A±1..A±n} in sequence, plus GPS-nearest frames within `radius` (other lines)."""
+    pairs: Set[Tuple[int, int]] = set()
+    idx = [k for k in range(n_frames) if usable[k]]
+    for a, i in enumerate(idx):
+        for j in idx[a + 1:a + 1 + neighbours]:
+            if xy is None or radius is None or np.hypot(*(xy[i] - xy[j])) < radius * 1.3:
+                pairs.add((i, j))
+    if xy is not None and radius is not None and len(idx) > 1:
+        tree = cKDTree(xy[idx])
+        for a, b in tree.query_pairs(radius):
+            i, j = sorted((idx[a], idx[b]))
+            pairs.add((i, j))
+    return sorted(pairs)
+
+
+def _matcher(method: str):
+    return cv2.BFMatcher(cv2.NORM_HAMMING if method in BINARY else cv2.NORM_L2)
+
+
+def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig) -> Optional[PairMatch]:
+    """Ratio-test matches j -> i, RANSAC, disparity filter; None when the pair is not verified."""
+    if len(fi.points) < cfg.min_inliers or len(fj.points) < cfg.min_inliers:
+        return None
+    knn = _matcher(cfg.method).knnMatch(fj.descriptors, fi.descriptors, k=2)
+    good = [m[0] for m in knn if len(m) == 2 and m[0].distance < cfg.ratio * m[1].distance]
+    if len(good) < cfg.min_inliers:
+        return None
+    src = fj.points[[m.queryIdx for m in good]]
+    dst = fi.points[[m.trainIdx for m in good]]
+    scale = 1.0 / fi.scale
+    thresh = cfg.ransac_px * scale
+    h, inl = transforms.fit(cfg.model, src, dst, thresh)
+    if h is None or inl.sum() < cfg.min_inliers:
+        return None
+    removed, first = 0, inl.copy()
+    vectors = transforms.apply(h, src) - dst
+    limit = cfg.disparity_px * scale if cfg.disparity_px is not None else 0.5 * thresh
+    if cfg.disparity_px is None or cfg.disparity_px > 0:
+        res = disparity.filter_matches(cfg.model, src, dst, h, inl, limit, thresh)
+        h, inl, removed = res.transform, res.keep, res.removed
+    n_in = int(inl.sum())
+    if n_in < cfg.min_inliers:
+        return None
+    conf = n_in / (8.0 + 0.3 * len(good))
+    if conf < 1.0:
+        return None
+    resid = float(np.sqrt(np.mean(np.sum((transforms.apply(h, src[inl]) - dst[inl]) ** 2, axis=1))))
+    return PairMatch(i, j, h, src[inl], dst[inl], len(good), n_in, conf, removed, resid,
+                     dst[first], vectors[first])

@@ -1,0 +1,167 @@
+"""uavmosaic:build_orthomosaic: a folder of nadir photos -> georeferenced orthomosaic (core.orthomosaic)."""
+from __future__ import annotations
+
+from typing import Any, Dict, Optional
+
+from qgis.core import (
+    QgsProcessingContext,
+    QgsProcessingFeedback,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterCrs,
+    QgsProcessingParameterDefinition,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFile,
+    QgsProcessingParameterFileDestination,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterDestination,
+    QgsProcessingParameterVectorDestination,
+)
+
+from ...core.orthomosaic import FEATURES, MODELS, MosaicConfig, build_orthomosaic
+from ..base import UavAlgorithm
+
+DEFAULTS = MosaicConfig(images="", output="")
+
+NUMBERS = (
+    ("NEIGHBOURS", "neighbours", "Sequence neighbours matched (n)", True, 1, 50, False),
+    ("RATIO", "ratio", "Lowe ratio test threshold", False, 0.3, 0.99, True),
+    ("RANSAC_PX", "ransac_px", "RANSAC threshold (working-resolution pixels)", False, 0.5, 50.0, True),
+    ("MEGAPIXELS", "megapixels", "Registration resolution (megapixels)", False, 0.05, 20.0, True),
+    ("MAX_KEYPOINTS", "max_keypoints", "Keypoints per frame (cap)", True, 100, 50000, True),
+    ("GPS_SIGMA", "gps_sigma_m", "GPS accuracy when the photos do not state it (m)", False, 0.01, 1000.0, True),
+    ("MAX_TILT", "max_tilt_deg", "Maximum off-nadir gimbal tilt (degrees)", False, 0.0, 90.0, True),
+    ("FEATHER", "feather_px", "Seam feathering width (pixels)", True, 0, 500, True),
+)
+OPTIONAL_NUMBERS = (
+    ("HFOV", "hfov_deg", "Horizontal field of view (degrees; instead of EXIF)", 1.0, 170.0),
+    ("HEIGHT", "height_m", "Height above ground (m; instead of XMP RelativeAltitude)", 0.1, 20000.0),
+    ("GSD", "gsd_m", "Output ground sampling distance (m; default: median frame GSD)", 0.0001, 1000.0),
+    ("DISPARITY_PX", "disparity_px", "Disparity filter threshold (working px; 0 = off, empty = automatic)", 0.0, 1000.0),
+)
+
+
+def mosaic_config(values: Dict[str, Any]) -> MosaicConfig:
+    """Build the core config from already-parsed parameter values (keys as in the algorithm)."""
+    kw: Dict[str, Any] = {field: values[key] for key, field, *_ in NUMBERS if values.get(key) is not None}
+    kw.update({field: values[key] for key, field, *_ in OPTIONAL_NUMBERS if values.get(key) is not None})
+    return MosaicConfig(
+        images=values["INPUT"], output=values["OUTPUT"], camera_file=values.get("CAMERA") or None,
+        method=FEATURES[values.get("FEATURES", 0)], model=MODELS[values.get("MODEL", 0)],
+        use_gps=values.get("USE_GPS", True), crs=values.get("CRS") or None, cog=values.get("COG", False),
+        footprints=values.get("FOOTPRINTS") or None, seams=values.get("SEAMS") or None,
+        report=values.get("REPORT") or None, disparity_map=values.get("DISPARITY_MAP") or None, **kw)
+
+
+class BuildOrthomosaic(UavAlgorithm):
+    """Incremental similarity/projective mosaicking with GPS-anchored global refinement."""
+
+    NAME = "build_orthomosaic"
+    DISPLAY_NAME = "Build orthomosaic"
+    GROUP = "mosaicking"
+    HELP = {
+        "short": "Builds a georeferenced orthomosaic from a folder of nadir drone photos: features "
+        "(SIFT/ORB/AKAZE) matched over a window of n neighbours plus GPS-nearest frames of other "
+        "lines, ratio test and RANSAC, depth-disparity filtering of off-plane matches, incremental "
+        "placement refined by robust least squares with each GPS position weighted by its accuracy, "
+        "seams, gain compensation and feathering. Frames that cannot be used are skipped with the "
+        "reason in the log, the footprints layer and the report.",
+        "INPUT": "Folder of photos (JPEG/TIFF/PNG) in flight order, with EXIF GPS and DJI XMP where available.",
+        "CAMERA": "Camera file (UAV Mosaic camera JSON, from the calibration algorithms). Empty: from EXIF.",
+        "FEATURES": "Feature detector: SIFT (default, most robust), ORB (fastest) or AKAZE.",
+        "MODEL": "Pairwise transform model: similarity keeps distances over long strips (paper 002), "
+        "affine adds shear, projective models tilt but drifts (chained only).",
+        "USE_GPS": "Anchor the mosaic with the photos' GPS; off: a mosaic in pixel space without CRS.",
+        "CRS": "Output CRS (projected). Empty: the UTM zone of the photos' GPS centroid.",
+        "COG": "Write a Cloud-Optimized GeoTIFF.",
+        "NEIGHBOURS": "Each frame is matched with the n frames before and after it (paper 000: n = 7).",
+        "RATIO": "Lowe ratio test: best match distance must be below this fraction of the second best.",
+        "RANSAC_PX": "RANSAC inlier threshold in pixels at the registration resolution.",
+        "MEGAPIXELS": "Registration resolution; features are found at this size (0.6 MP as OpenCV's stitcher).",
+        "MAX_KEYPOINTS": "Maximum keypoints kept per frame (strongest first).",
+        "GPS_SIGMA": "Standard deviation of GPS positions used to weight them, unless the XMP states RTK accuracy.",
+        "MAX_TILT": "Frames whose gimbal pitch departs more than this from nadir (-90 deg) are skipped.",
+        "FEATHER": "Width of the blending band across seams, in output pixels.",
+        "HFOV": "Horizontal field of view in degrees, used when no camera file is given.",
+        "HEIGHT": "Flying height above ground in metres, overriding the XMP RelativeAltitude.",
+        "GSD": "Output pixel size in metres; empty: the median frame GSD.",
+        "DISPARITY_PX": "Matches whose residual after a first fit exceeds this are removed as off-plane "
+        "features (buildings, trees) before refitting; empty: half the RANSAC threshold; 0: off.",
+        "OUTPUT": "Orthomosaic GeoTIFF (RGB + alpha, tiled, compressed, with overviews).",
+        "FOOTPRINTS": "Frame footprints (GeoPackage): file, placed, reason, inliers, confidence, residual.",
+        "SEAMS": "Seam lines between frames (GeoPackage).",
+        "REPORT": "Run report (JSON): per-frame transforms and figures, pairs, timings; "
+        "a confidence matrix CSV is written beside the mosaic.",
+        "DISPARITY_MAP": "Optional false-colour disparity map (R = dx, G = |d|, B = dy) as GeoTIFF.",
+        "PLACED": "Number of frames placed in the mosaic.",
+        "SKIPPED": "Number of frames skipped (see the report for reasons).",
+    }
+
+    def initAlgorithm(self, config: Optional[Dict[str, Any]] = None) -> None:  # noqa: N802
+        """Declare parameters (defaults from MosaicConfig) and outputs."""
+        self.addParameter(QgsProcessingParameterFile("INPUT", self.tr("Photos folder"),
+                                                     QgsProcessingParameterFile.Folder))
+        self.addParameter(QgsProcessingParameterFile("CAMERA", self.tr("Camera file"), extension="json",
+                                                     optional=True))
+        self.addParameter(QgsProcessingParameterEnum("FEATURES", self.tr("Features"),
+                                                     [m.upper() for m in FEATURES], defaultValue=0))
+        self.addParameter(QgsProcessingParameterEnum("MODEL", self.tr("Transform model"),
+                                                     [self.tr(m) for m in MODELS], defaultValue=0))
+        self.addParameter(QgsProcessingParameterBoolean("USE_GPS", self.tr("Use GPS"), True))
+        self.addParameter(QgsProcessingParameterCrs("CRS", self.tr("Output CRS"), optional=True))
+        for key, field, label, integer, lo, hi, advanced in NUMBERS:
+            kind = QgsProcessingParameterNumber.Integer if integer else QgsProcessingParameterNumber.Double
+            p = QgsProcessingParameterNumber(key, self.tr(label), kind, getattr(DEFAULTS, field), False, lo, hi)
+            if advanced:
+                p.setFlags(p.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+            self.addParameter(p)
+        for key, _field, label, lo, hi in OPTIONAL_NUMBERS:
+            p = QgsProcessingParameterNumber(key, self.tr(label), QgsProcessingParameterNumber.Double,
+                                             None, True, lo, hi)
+            p.setFlags(p.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+            self.addParameter(p)
+        self.addParameter(QgsProcessingParameterBoolean("COG", self.tr("Cloud-Optimized GeoTIFF"), False))
+        self.addParameter(QgsProcessingParameterRasterDestination("OUTPUT", self.tr("Orthomosaic")))
+        self.addParameter(QgsProcessingParameterVectorDestination("FOOTPRINTS", self.tr("Frame footprints")))
+        self.addParameter(QgsProcessingParameterVectorDestination("SEAMS", self.tr("Seam lines"), optional=True,
+                                                                  createByDefault=False))
+        self.addParameter(QgsProcessingParameterFileDestination("REPORT", self.tr("Report"),
+                                                                self.tr("JSON files (*.json)")))
+        self.addParameter(QgsProcessingParameterRasterDestination("DISPARITY_MAP", self.tr("Disparity map"),
+                                                                  optional=True, createByDefault=False))
+        self.addOutput(QgsProcessingOutputNumber("PLACED", self.tr("Frames placed")))
+        self.addOutput(QgsProcessingOutputNumber("SKIPPED", self.tr("Frames skipped")))
+
+    def processAlgorithm(self, parameters: Dict[str, Any], context: QgsProcessingContext,  # noqa: N802
+                         feedback: QgsProcessingFeedback) -> Dict[str, Any]:
+        """Parameters -> MosaicConfig -> core.build_orthomosaic -> outputs."""
+        crs = self.parameterAsCrs(parameters, "CRS", context)
+        values: Dict[str, Any] = {
+            "INPUT": self.parameterAsFile(parameters, "INPUT", context),
+            "CAMERA": self.parameterAsFile(parameters, "CAMERA", context),
+            "FEATURES": self.parameterAsEnum(parameters, "FEATURES", context),
+            "MODEL": self.parameterAsEnum(parameters, "MODEL", context),
+            "USE_GPS": self.parameterAsBoolean(parameters, "USE_GPS", context),
+            "CRS": crs.authid() or crs.toWkt() if crs.isValid() else None,
+            "COG": self.parameterAsBoolean(parameters, "COG", context),
+            "OUTPUT": self.parameterAsOutputLayer(parameters, "OUTPUT", context),
+            "FOOTPRINTS": self.parameterAsOutputLayer(parameters, "FOOTPRINTS", context),
+            "SEAMS": self.parameterAsOutputLayer(parameters, "SEAMS", context),
+            "REPORT": self.parameterAsFileOutput(parameters, "REPORT", context),
+            "DISPARITY_MAP": self.parameterAsOutputLayer(parameters, "DISPARITY_MAP", context),
+        }
+        for key, _field, _label, integer, *_ in NUMBERS:
+            values[key] = (self.parameterAsInt if integer else self.parameterAsDouble)(parameters, key, context)
+        for key, *_ in OPTIONAL_NUMBERS:
+            given = parameters.get(key) not in (None, "")
+            values[key] = self.parameterAsDouble(parameters, key, context) if given else None
+        result = self.run_core(feedback, build_orthomosaic, mosaic_config(values), self.monitor(feedback))
+        if result is None:
+            return {}
+        out = {"OUTPUT": result.output, "FOOTPRINTS": result.footprints, "REPORT": result.report,
+               "PLACED": result.placed, "SKIPPED": result.skipped}
+        if result.seams:
+            out["SEAMS"] = result.seams
+        if result.disparity_map:
+            out["DISPARITY_MAP"] = result.disparity_map
+        return out
