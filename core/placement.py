@@ -76,20 +76,42 @@ def _params(model: str, S: np.ndarray) -> np.ndarray:
     return np.array([S[0, 0], S[0, 1], S[1, 0], S[1, 1], S[0, 2], S[1, 2]])
 
 
+def _design(model: str, p: np.ndarray):
+    """d S(p) / d params for the x and y components, shape (N, k) each."""
+    px, py = p[:, 0], p[:, 1]
+    one, zero = np.ones_like(px), np.zeros_like(px)
+    if model == "similarity":
+        return np.stack([px, -py, one, zero], 1), np.stack([py, px, zero, one], 1)
+    return np.stack([px, py, zero, zero, one, zero], 1), np.stack([zero, zero, px, py, zero, one], 1)
+
+
+def _log_scale_grad(model: str, q: np.ndarray):
+    """(scale, d log(scale) / d params) per frame."""
+    if model == "similarity":
+        s2 = q[:, 0] ** 2 + q[:, 1] ** 2
+        g = np.zeros_like(q)
+        g[:, 0], g[:, 1] = q[:, 0] / s2, q[:, 1] / s2
+        return np.sqrt(s2), g
+    det = q[:, 0] * q[:, 3] - q[:, 1] * q[:, 2]
+    g = np.zeros_like(q)
+    g[:, 0], g[:, 1], g[:, 2], g[:, 3] = q[:, 3], -q[:, 2], -q[:, 1], q[:, 0]
+    return np.sqrt(np.abs(det)), 0.5 * g / det[:, None]
+
+
 def refine(n: int, pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
            cx: float, cy: float, model: str = "similarity", match_sigma_px: float = 1.0,
-           points_per_pair: int = 30, gauge: Optional[int] = None) -> Placement:
-    """Robust non-linear least squares over all frames' S_i (W_i = S_i . F).
+           points_per_pair: int = 30, gauge: Optional[int] = None, iterations: int = 20,
+           robust_scale: float = 2.0) -> Placement:
+    """Robust Gauss-Newton over all frames' S_i (W_i = S_i . F), analytic Jacobian, IRLS weights.
 
-    Pair residuals are measured in pixels, (S_j(p_j) - S_i(p_i)) / sqrt(s_i s_j) with s the
+    Pair residuals are measured in pixels, (S_i(p_i) - S_j(p_j)) / sqrt(s_i s_j) with s the
     transforms' scales, so shrinking the block does not lower them (no scale collapse);
-    priors are in ground units divided by their sigma; soft-L1 loss down-weights outliers.
+    priors are in ground units divided by their sigma; soft-L1 weights tame outliers.
     """
-    from scipy.optimize import least_squares
-
     k = N_PARAMS[model]
     frames = sorted(initial)
     col = {f: c for c, f in enumerate(frames)}
+    nf = len(frames)
     F = flip(cx, cy)
     Finv = np.linalg.inv(F)
     rng = np.random.default_rng(0)
@@ -115,58 +137,66 @@ def refine(n: int, pairs: Sequence[PairMatch], priors: Sequence[Prior], initial:
     PR_UV = transforms.apply(F, np.array([p.uv for p in pr], float)) if pr else np.zeros((0, 2))
     PR_XY = np.array([p.xy for p in pr], float).reshape(-1, 2)
     PR_S = np.array([p.sigma for p in pr], float)
+    dix, diy = _design(model, PI)
+    djx, djy = _design(model, PJ)
+    dpx, dpy = _design(model, PR_UV)
+    q = np.stack([_params(model, initial[f] @ Finv) for f in frames])
+    q_gauge = q[col[gauge]].copy() if gauge is not None else None
+    m = len(PI)
+    prow = np.repeat(np.arange(m), k)
 
-    def apply_params(q, c, pts):
-        if model == "similarity":
-            a, b, tx, ty = q[c, 0], q[c, 1], q[c, 2], q[c, 3]
-            return np.stack([a * pts[:, 0] - b * pts[:, 1] + tx, b * pts[:, 0] + a * pts[:, 1] + ty], 1)
-        a11, a12, a21, a22, tx, ty = (q[c, m] for m in range(6))
-        return np.stack([a11 * pts[:, 0] + a12 * pts[:, 1] + tx, a21 * pts[:, 0] + a22 * pts[:, 1] + ty], 1)
-
-    def scale(q):
-        if model == "similarity":
-            return np.hypot(q[:, 0], q[:, 1])
-        return np.sqrt(np.abs(q[:, 0] * q[:, 3] - q[:, 1] * q[:, 2]))
-
-    def fun(x):
-        q = x.reshape(-1, k)
-        s = scale(q)
-        d = (apply_params(q, CI, PI) - apply_params(q, CJ, PJ)) / np.sqrt(s[CI] * s[CJ])[:, None]
-        out = [d.ravel() / match_sigma_px]
+    def residuals(q):
+        s, g = _log_scale_grad(model, q)
+        Di = np.stack([(dix * q[CI]).sum(1), (diy * q[CI]).sum(1)], 1)
+        Dj = np.stack([(djx * q[CJ]).sum(1), (djy * q[CJ]).sum(1)], 1)
+        nrm = 1.0 / (np.sqrt(s[CI] * s[CJ]) * match_sigma_px)
+        rp = (Di - Dj) * nrm[:, None]
+        rg = np.zeros((0, 2))
         if len(pr):
-            out.append(((apply_params(q, PR_C, PR_UV) - PR_XY) / PR_S[:, None]).ravel())
-        if gauge is not None:
-            g = q[col[gauge]]
-            out.append((g - x0.reshape(-1, k)[col[gauge]]) * 1e3)
-        return np.concatenate(out)
+            rg = (np.stack([(dpx * q[PR_C]).sum(1), (dpy * q[PR_C]).sum(1)], 1) - PR_XY) / PR_S[:, None]
+        return rp, rg, Di - Dj, nrm, g
 
-    x0 = np.concatenate([_params(model, initial[f] @ Finv) for f in frames])
-    m_pairs = 2 * len(PI)
-    rows = np.repeat(np.arange(m_pairs), 2 * k)
-    cidx = np.stack([CI, CJ], 1).repeat(2, axis=0)
-    cols = (cidx[:, :, None] * k + np.arange(k)).reshape(m_pairs, 2 * k).ravel()
-    blocks = [sparse.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m_pairs, k * len(frames)))]
-    if len(pr):
-        r2 = np.repeat(np.arange(2 * len(pr)), k)
-        c2 = (np.repeat(PR_C, 2)[:, None] * k + np.arange(k)).ravel()
-        blocks.append(sparse.coo_matrix((np.ones(len(r2)), (r2, c2)), shape=(2 * len(pr), k * len(frames))))
-    if gauge is not None:
-        r3 = np.arange(k)
-        blocks.append(sparse.coo_matrix((np.ones(k), (r3, col[gauge] * k + r3)), shape=(k, k * len(frames))))
-    sparsity = sparse.vstack(blocks)
-    sol = least_squares(fun, x0, jac_sparsity=sparsity, loss="soft_l1", f_scale=2.0, x_scale="jac",
-                        max_nfev=200, method="trf")
-    q = sol.x.reshape(-1, k)
-    res = fun(sol.x)
-    pair_res = res[:m_pairs].reshape(-1, 2)
+    for _ in range(iterations):
+        rp, rg, D, nrm, g = residuals(q)
+        wp = 1.0 / np.sqrt(1.0 + np.sum(rp ** 2, 1) / robust_scale ** 2)
+        wg = 1.0 / np.sqrt(1.0 + np.sum(rg ** 2, 1) / robust_scale ** 2) if len(pr) else np.zeros(0)
+        blocks, rhs = [], []
+        for comp, (di, dj) in enumerate(((dix, djx), (diy, djy))):
+            # d r / d q_i = nrm * (dD/dq_i - 0.5 D dlogs_i), d r / d q_j = nrm * (-dD/dq_j - 0.5 D dlogs_j)
+            ji = nrm[:, None] * (di - 0.5 * D[:, comp:comp + 1] * g[CI])
+            jj = nrm[:, None] * (-dj - 0.5 * D[:, comp:comp + 1] * g[CJ])
+            sw = np.sqrt(wp)[:, None]
+            vals = np.concatenate([(ji * sw).ravel(), (jj * sw).ravel()])
+            cols = np.concatenate([(CI[:, None] * k + np.arange(k)).ravel(), (CJ[:, None] * k + np.arange(k)).ravel()])
+            rows = np.concatenate([prow, prow])
+            blocks.append(sparse.csr_matrix((vals, (rows, cols)), shape=(m, k * nf)))
+            rhs.append(rp[:, comp] * np.sqrt(wp))
+        if len(pr):
+            for comp, dp in enumerate((dpx, dpy)):
+                sw = np.sqrt(wg) / PR_S
+                rows = np.repeat(np.arange(len(pr)), k)
+                cols = (PR_C[:, None] * k + np.arange(k)).ravel()
+                blocks.append(sparse.csr_matrix(((dp * sw[:, None]).ravel(), (rows, cols)), shape=(len(pr), k * nf)))
+                rhs.append(rg[:, comp] * np.sqrt(wg))
+        if gauge is not None:
+            c0 = col[gauge] * k
+            blocks.append(sparse.csr_matrix((np.full(k, 1e3), (np.arange(k), c0 + np.arange(k))), shape=(k, k * nf)))
+            rhs.append((q[col[gauge]] - q_gauge) * 1e3)
+        J = sparse.vstack(blocks).tocsr()
+        r = np.concatenate(rhs)
+        N = (J.T @ J).toarray()
+        N[np.diag_indices_from(N)] *= 1.0 + 1e-9
+        N[np.diag_indices_from(N)] += 1e-12
+        step = np.linalg.solve(N, -(J.T @ r))
+        q = q + step.reshape(nf, k)
+        if np.abs(step).max() < 1e-9 * max(1.0, np.abs(q).max()):
+            break
+    rp, rg, *_ = residuals(q)
     pair_rms = {}
     for idx in np.unique(PAIR):
         sel = PAIR == idx
-        pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(pair_res[sel] ** 2, 1)))) * match_sigma_px
-    prior_res = {}
-    if len(pr):
-        pres = (apply_params(q, PR_C, PR_UV) - PR_XY)
-        prior_res = {p.frame: pres[m] for m, p in enumerate(pr)}
+        pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(rp[sel] ** 2, 1)))) * match_sigma_px
+    prior_res = {p.frame: rg[m_] * p.sigma for m_, p in enumerate(pr)}
     out = {f: _to_matrix(model, q[col[f]]) @ F for f in frames}
     return Placement(out, {}, pair_rms, prior_res, [])
 
