@@ -1,0 +1,1 @@
+"""QGIS desktop side of UAV Mosaic: menus, toolbar and dependency checks."""

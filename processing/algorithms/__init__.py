@@ -1,0 +1,1 @@
+"""Processing algorithms; the provider loads every UavAlgorithm subclass defined in a module here."""

@@ -1,0 +1,205 @@
+"""Shared base of UAV Mosaic algorithms: translation, groups, help table and the core bridge."""
+from __future__ import annotations
+
+import html
+import logging
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Callable, Dict, Iterator, Mapping, Optional, Tuple, Type, TypeVar
+
+from qgis.core import (
+    QgsProcessingAlgorithm,
+    QgsProcessingContext,
+    QgsProcessingException,
+    QgsProcessingFeedback,
+    QgsProcessingParameterDefinition,
+    QgsRasterLayer,
+)
+from qgis.PyQt.QtCore import QCoreApplication
+from qgis.PyQt.QtGui import QIcon
+
+from ..core.errors import (
+    CancelledError,
+    FileFormatError,
+    InputError,
+    MissingDependencyError,
+    RegistrationError,
+    UavMosaicError,
+)
+from ..core.progress import Monitor
+
+T = TypeVar("T")
+
+ICON_PATH = Path(__file__).resolve().parent.parent / "icon.png"
+PACKAGE = __name__.split(".")[0]
+CORE_LOGGERS = tuple(dict.fromkeys((PACKAGE, "uavmosaic")))
+
+GROUPS: Dict[str, str] = {
+    "calibration": "Calibration",
+    "mosaicking": "Mosaicking",
+    "georeferencing": "Georeferencing",
+    "navigation": "Navigation",
+    "data": "Data",
+}
+
+ERROR_MESSAGES: Tuple[Tuple[Type[UavMosaicError], str], ...] = (
+    (InputError, "Invalid input: {}"),
+    (FileFormatError, "Cannot read file: {}"),
+    (MissingDependencyError, "A required Python package is missing: {}"),
+    (RegistrationError, "Images could not be registered: {}"),
+    (UavMosaicError, "UAV Mosaic failed: {}"),
+)
+
+
+def tr_base(text: str) -> str:
+    """Translate a string shared by every algorithm (context 'UavAlgorithm')."""
+    return QCoreApplication.translate("UavAlgorithm", text)
+
+
+def error_message(error: UavMosaicError) -> str:
+    """Translated, user-facing message for a core error, chosen by its type."""
+    template = next(text for kind, text in ERROR_MESSAGES if isinstance(error, kind))
+    return tr_base(template).format(error)
+
+
+class FeedbackLogHandler(logging.Handler):
+    """Forwards core log records to a QgsProcessingFeedback by level."""
+
+    def __init__(self, feedback: QgsProcessingFeedback) -> None:
+        super().__init__(logging.DEBUG)
+        self.feedback = feedback
+        self.setFormatter(logging.Formatter("%(message)s"))
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Send one record to pushDebugInfo, pushInfo, pushWarning or reportError."""
+        text = self.format(record)
+        if record.levelno >= logging.ERROR:
+            self.feedback.reportError(text, False)
+        elif record.levelno >= logging.WARNING:
+            self.feedback.pushWarning(text)
+        elif record.levelno >= logging.INFO:
+            self.feedback.pushInfo(text)
+        else:
+            self.feedback.pushDebugInfo(text)
+
+
+@contextmanager
+def core_logs_to(feedback: QgsProcessingFeedback, level: int = logging.INFO) -> Iterator[None]:
+    """Route the core's loggers to feedback for the duration of the block."""
+    handler = FeedbackLogHandler(feedback)
+    loggers = [logging.getLogger(name) for name in CORE_LOGGERS]
+    saved = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.addHandler(handler)
+        logger.setLevel(level)
+    try:
+        yield
+    finally:
+        for logger, old in zip(loggers, saved):
+            logger.removeHandler(handler)
+            logger.setLevel(old)
+
+
+class UavAlgorithm(QgsProcessingAlgorithm):
+    """Base of every UAV Mosaic algorithm; subclasses set NAME, DISPLAY_NAME, GROUP and HELP.
+
+    HELP maps 'short' to the algorithm summary and each parameter or output key to its help.
+    """
+
+    NAME: str = ""
+    DISPLAY_NAME: str = ""
+    GROUP: str = "data"
+    HELP: Mapping[str, str] = {}
+
+    def tr(self, text: str) -> str:
+        """Translate with the concrete class name as context."""
+        return QCoreApplication.translate(type(self).__name__, text)
+
+    def createInstance(self) -> "UavAlgorithm":  # noqa: N802
+        """A fresh instance of the concrete class."""
+        return type(self)()
+
+    def name(self) -> str:
+        """Algorithm id within the provider."""
+        return self.NAME
+
+    def displayName(self) -> str:  # noqa: N802
+        """Translated display name."""
+        return self.tr(self.DISPLAY_NAME)
+
+    def group(self) -> str:
+        """Translated group label."""
+        return tr_base(GROUPS[self.GROUP])
+
+    def groupId(self) -> str:  # noqa: N802
+        """Stable group id, one of GROUPS."""
+        return self.GROUP
+
+    def icon(self) -> QIcon:
+        """The plugin icon."""
+        return QIcon(str(ICON_PATH))
+
+    def help_for(self, key: str) -> str:
+        """Translated help of a parameter or output key ('' when the table has none)."""
+        text = self.HELP.get(key, "")
+        return self.tr(text) if text else ""
+
+    def addParameter(  # noqa: N802
+        self, definition: QgsProcessingParameterDefinition, createOutput: bool = True  # noqa: N803
+    ) -> bool:
+        """Attach the help table entry to the parameter, then add it."""
+        definition.setHelp(self.help_for(definition.name()))
+        return super().addParameter(definition, createOutput)
+
+    def shortHelpString(self) -> str:  # noqa: N802
+        """Summary plus one entry per parameter and output, rendered from HELP."""
+        params = [(p.description(), p.help()) for p in self.parameterDefinitions()]
+        outputs = [(o.description(), self.help_for(o.name())) for o in self.outputDefinitions()]
+        parts = [f"<p>{html.escape(self.help_for('short'))}</p>"]
+        for title, rows in ((tr_base("Parameters"), params), (tr_base("Outputs"), outputs)):
+            if rows:
+                items = "".join(f"<dt><b>{html.escape(label)}</b></dt><dd>{html.escape(text)}</dd>"
+                                for label, text in rows)
+                parts.append(f"<h3>{title}</h3><dl>{items}</dl>")
+        return "".join(parts)
+
+    @staticmethod
+    def monitor(feedback: Optional[QgsProcessingFeedback]) -> Monitor:
+        """Core Monitor reporting progress to, and polling cancellation from, feedback."""
+        if feedback is None:
+            return Monitor()
+        return Monitor(progress=lambda fraction: feedback.setProgress(100.0 * fraction),
+                       cancelled=feedback.isCanceled)
+
+    def run_core(self, feedback: Optional[QgsProcessingFeedback], function: Callable[..., T],
+                 *args: Any, **kwargs: Any) -> Optional[T]:
+        """Call a core function with its logs sent to feedback; None if the user cancelled.
+
+        Core errors become QgsProcessingException with a translated message.
+        """
+        feedback = feedback if feedback is not None else QgsProcessingFeedback()
+        with core_logs_to(feedback):
+            try:
+                return function(*args, **kwargs)
+            except CancelledError:
+                feedback.pushInfo(tr_base("Cancelled by the user; partial outputs were removed."))
+                return None
+            except UavMosaicError as error:
+                raise QgsProcessingException(error_message(error)) from error
+
+    @staticmethod
+    def load_on_completion(context: QgsProcessingContext, path: str, name: str, output: str) -> None:
+        """Ask the GUI to add a layer to the project when the run finishes (no-op without a project)."""
+        if path and context.project() is not None:
+            details = QgsProcessingContext.LayerDetails(name, context.project(), output)
+            context.addLayerToLoadOnCompletion(path, details)
+
+    def raster_file(self, parameters: Dict[str, Any], key: str, context: QgsProcessingContext) -> Optional[str]:
+        """Path of a GDAL raster layer parameter (None when unset); other providers are refused."""
+        layer: Optional[QgsRasterLayer] = self.parameterAsRasterLayer(parameters, key, context)
+        if layer is None:
+            return None
+        if layer.providerType() != "gdal":
+            message = tr_base("{} must be a raster file, not a {} layer").format(key, layer.providerType())
+            raise QgsProcessingException(message)
+        return layer.source()

@@ -1,0 +1,105 @@
+"""The UAV Mosaic Processing provider: discovers algorithm modules and bundled models."""
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+import traceback
+from pathlib import Path
+from typing import Dict, List, Optional, Tuple, Type
+
+from qgis.core import Qgis, QgsMessageLog, QgsProcessingModelAlgorithm, QgsProcessingProvider
+from qgis.PyQt.QtCore import QCoreApplication
+from qgis.PyQt.QtGui import QIcon
+
+from . import algorithms
+from .base import ICON_PATH, UavAlgorithm
+from .deps import install_commands, requirement_for
+
+MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
+LOG_TAG = "UAV Mosaic"
+
+
+def discover() -> Tuple[Dict[str, Type[UavAlgorithm]], Dict[str, str]]:
+    """(classes by algorithm name, import errors by module name) for processing/algorithms."""
+    classes: Dict[str, Type[UavAlgorithm]] = {}
+    errors: Dict[str, str] = {}
+    for info in sorted(pkgutil.iter_modules(algorithms.__path__), key=lambda i: i.name):
+        module_name = f"{algorithms.__name__}.{info.name}"
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as error:
+            errors[info.name] = missing_module_message(error.name or str(error))
+            continue
+        except Exception:  # noqa: BLE001 (one broken module must not hide the others)
+            errors[info.name] = traceback.format_exc()
+            continue
+        for obj in vars(module).values():
+            if _is_algorithm_class(obj, module_name):
+                classes[obj.NAME] = obj
+    return classes, errors
+
+
+def missing_module_message(module: str) -> str:
+    """One-line explanation of a missing Python package with the commands installing it."""
+    apt, pip = install_commands([requirement_for(module)])
+    return f"needs the Python package '{module}': {apt} (Debian/Ubuntu) or {pip} (in QGIS's Python)"
+
+
+def _is_algorithm_class(obj: object, module_name: str) -> bool:
+    """True for a concrete UavAlgorithm subclass defined in module_name."""
+    return (
+        inspect.isclass(obj)
+        and issubclass(obj, UavAlgorithm)
+        and obj.__module__ == module_name
+        and bool(obj.NAME)
+        and not inspect.isabstract(obj)
+    )
+
+
+def model_files(folder: Optional[Path] = None) -> List[Path]:
+    """Processing models (.model3) shipped in the repository's models/ folder (or folder)."""
+    folder = MODELS_DIR if folder is None else folder
+    return sorted(folder.glob("*.model3")) if folder.is_dir() else []
+
+
+class UavMosaicProvider(QgsProcessingProvider):
+    """Processing provider 'uavmosaic'; adding an algorithm means adding one module."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.load_errors: Dict[str, str] = {}
+
+    def id(self) -> str:
+        """Provider id used in algorithm ids ('uavmosaic:...')."""
+        return "uavmosaic"
+
+    def name(self) -> str:
+        """Provider name shown in the toolbox."""
+        return QCoreApplication.translate("UavMosaicProvider", "UAV Mosaic")
+
+    def longName(self) -> str:  # noqa: N802
+        """Same as name()."""
+        return self.name()
+
+    def icon(self) -> QIcon:
+        """The plugin icon."""
+        return QIcon(str(ICON_PATH))
+
+    def svgIconPath(self) -> str:  # noqa: N802
+        """Icon path (a PNG; QGIS accepts any image here)."""
+        return str(ICON_PATH)
+
+    def loadAlgorithms(self) -> None:  # noqa: N802
+        """Add one instance of every discovered algorithm class and every bundled model."""
+        classes, self.load_errors = discover()
+        for name, error in self.load_errors.items():
+            QgsMessageLog.logMessage(f"processing/algorithms/{name}.py: {error}", LOG_TAG, Qgis.Critical)
+        for cls in classes.values():
+            self.addAlgorithm(cls())
+        for path in model_files():
+            model = QgsProcessingModelAlgorithm()
+            if model.fromFile(str(path)):
+                self.addAlgorithm(model)
+            else:
+                QgsMessageLog.logMessage(f"cannot read model {path}", LOG_TAG, Qgis.Warning)
