@@ -60,14 +60,17 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
 
 
 def _matcher(method: str):
-    return cv2.BFMatcher(cv2.NORM_HAMMING if method in BINARY else cv2.NORM_L2)
+    """FLANN k-d trees for float descriptors (SIFT), brute-force Hamming for binary ones."""
+    if method in BINARY:
+        return cv2.BFMatcher(cv2.NORM_HAMMING)
+    return cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 48})
 
 
 def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig) -> Optional[PairMatch]:
     """Ratio-test matches j -> i, RANSAC, disparity filter; None when the pair is not verified."""
     if len(fi.points) < cfg.min_inliers or len(fj.points) < cfg.min_inliers:
         return None
-    knn = _matcher(cfg.method).knnMatch(fj.descriptors, fi.descriptors, k=2)
+    knn = _matcher(cfg.method).knnMatch(np.ascontiguousarray(fj.descriptors), np.ascontiguousarray(fi.descriptors), k=2)
     good = [m[0] for m in knn if len(m) == 2 and m[0].distance < cfg.ratio * m[1].distance]
     if len(good) < cfg.min_inliers:
         return None

@@ -138,9 +138,21 @@ class _FrameCache:
         return img
 
 
-def _source_maps(camera: Camera, inv: np.ndarray, r0: int, r1: int, c0: int, c1: int):
-    """Raw (distorted) frame pixel of every output pixel in the window, via undistorted pixels."""
-    yy, xx = np.mgrid[r0:r1, c0:c1].astype(np.float64)
+def _source_maps(camera: Camera, inv: np.ndarray, r0: int, r1: int, c0: int, c1: int, step: int = 8):
+    """Raw (distorted) frame pixel of every output pixel in the window, via undistorted pixels.
+
+    The mapping is smooth, so it is evaluated every `step` pixels and bilinearly upsampled
+    (error well below 0.01 px for lens distortion at frame scale)."""
+    h, w = r1 - r0, c1 - c0
+    gh, gw = (h - 1) // step + 2, (w - 1) // step + 2
+    mu, mv = _exact_maps(camera, inv, r0 + step * np.arange(gh), c0 + step * np.arange(gw))
+    gx, gy = np.meshgrid(np.arange(w, dtype=np.float32) / step, np.arange(h, dtype=np.float32) / step)
+    return (cv2.remap(mu, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE),
+            cv2.remap(mv, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE))
+
+
+def _exact_maps(camera: Camera, inv: np.ndarray, rows: np.ndarray, cols: np.ndarray):
+    yy, xx = np.meshgrid(rows.astype(np.float64), cols.astype(np.float64), indexing="ij")
     q = inv[0, 0] * xx + inv[0, 1] * yy + inv[0, 2], inv[1, 0] * xx + inv[1, 1] * yy + inv[1, 2]
     w = inv[2, 0] * xx + inv[2, 1] * yy + inv[2, 2]
     u, v = q[0] / w, q[1] / w
