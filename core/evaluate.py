@@ -10,6 +10,7 @@ import numpy as np
 
 from . import transforms
 from .errors import InputError
+from .quality import mu_deformation
 from .simulate import Truth
 
 
@@ -25,6 +26,8 @@ class Accuracy:
     checkpoint_rmse_m: float
     checkpoints: int
     frame_gsd_m: float
+    mu_mean: float
+    mu_min: float
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -120,4 +123,21 @@ def evaluate_mosaic(report_path: str | Path, flight_dir: str | Path) -> Accuracy
             xy = transforms.apply(W, cam.undistort_pixels(raw))[0]
             cp_err.append(math.hypot(xy[0] - float(parts[0]), xy[1] - float(parts[1])))
     cp = float(np.sqrt(np.mean(np.square(cp_err)))) if cp_err else float("nan")
-    return Accuracy(len(P), abs_rmse, rel, rel / truth.frame_gsd, gps, cp, len(cp_err), truth.frame_gsd)
+    mus = [_frame_mu(truth, f, dsm, aff, mask) for f in frames_placed]
+    return Accuracy(len(P), abs_rmse, rel, rel / truth.frame_gsd, gps, cp, len(cp_err), truth.frame_gsd,
+                    float(np.mean(mus)), float(np.min(mus)))
+
+
+def _frame_mu(truth: Truth, frame: dict, dsm, aff, mask) -> float:
+    """Paper 002's mu for one frame: its width, height and diagonals as placed vs on the ground."""
+    cam = truth.camera
+    w, h = cam.width - 1.0, cam.height - 1.0
+    corners = np.array([[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]])
+    placed = transforms.apply(np.array(frame["to_ground"]), corners)
+    true, _ = _true_ground(truth, frame["file"], corners, dsm, ~aff, np.zeros_like(mask))
+
+    def lengths(c):
+        return np.array([np.hypot(*(c[1] - c[0])), np.hypot(*(c[3] - c[0])),
+                         np.hypot(*(c[2] - c[0])), np.hypot(*(c[3] - c[1]))])
+
+    return mu_deformation(lengths(placed), lengths(true))

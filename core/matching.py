@@ -83,7 +83,11 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig) -> 
         return None
     removed, first = 0, inl.copy()
     vectors = transforms.apply(h, src) - dst
-    limit = cfg.disparity_px * scale if cfg.disparity_px is not None else 0.5 * thresh
+    if cfg.disparity_px is not None:
+        limit = cfg.disparity_px * scale
+    else:  # from the scene: 3x the median residual of the first fit, within [1 px, RANSAC threshold]
+        mag = np.hypot(vectors[inl, 0], vectors[inl, 1])
+        limit = float(np.clip(3.0 * np.median(mag), scale, thresh))
     if cfg.disparity_px is None or cfg.disparity_px > 0:
         res = disparity.filter_matches(cfg.model, src, dst, h, inl, limit, thresh)
         h, inl, removed = res.transform, res.keep, res.removed

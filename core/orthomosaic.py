@@ -49,6 +49,8 @@ class MosaicConfig:
     disparity_px: Optional[float] = None
     gps_sigma_m: float = 2.0
     use_gps: bool = True
+    global_refinement: bool = True
+    estimate_tilt: bool = True
     height_m: Optional[float] = None
     max_tilt_deg: float = 15.0
     gsd_m: Optional[float] = None
@@ -271,11 +273,14 @@ def _place(cfg, survey, cam, pairs, usable, reasons):
                 reasons[k] = "segment has a single GPS position and no attitude: cannot be scaled"
             continue
         initial = {k: A @ v for k, v in chain.items()}
-        if cfg.model == "projective":
-            W.update(initial)
+        if cfg.model != "similarity" or not cfg.global_refinement:
+            W.update(initial)  # incremental only: chained and anchored, as compared in paper 002
             continue
-        sol = placement.refine(n, sub_pairs, priors, initial, ucam.cx, ucam.cy, cfg.model,
-                               gauge=None if priors else members[0])
+        gauge = None if priors else members[0]
+        sol = placement.refine(sub_pairs, priors, initial, ucam.cx, ucam.cy, gauge=gauge)
+        if cfg.estimate_tilt:
+            sol = placement.refine_poses(sub_pairs, priors, sol.transforms, ucam.fx, ucam.fy, ucam.cx, ucam.cy,
+                                         gauge=gauge)
         W.update(sol.transforms)
     for k in list(W):
         if k in reasons:

@@ -21,9 +21,6 @@ from .matching import PairMatch
 
 log = logging.getLogger(__name__)
 
-N_PARAMS = {"similarity": 4, "affine": 6}
-
-
 @dataclass(frozen=True)
 class Prior:
     """Position prior: frame pixel (u, v) lies at ground (x, y) with standard deviation sigma (m)."""
@@ -51,12 +48,9 @@ def flip(cx: float, cy: float) -> np.ndarray:
     return np.array([[1.0, 0.0, -cx], [0.0, -1.0, cy], [0.0, 0.0, 1.0]])
 
 
-def _to_matrix(model: str, q: np.ndarray) -> np.ndarray:
-    if model == "similarity":
-        a, b, tx, ty = q
-        return np.array([[a, -b, tx], [b, a, ty], [0, 0, 1.0]])
-    a11, a12, a21, a22, tx, ty = q
-    return np.array([[a11, a12, tx], [a21, a22, ty], [0, 0, 1.0]])
+def _to_matrix(q: np.ndarray) -> np.ndarray:
+    a, b, tx, ty = q
+    return np.array([[a, -b, tx], [b, a, ty], [0, 0, 1.0]])
 
 
 def components(n: int, pairs: Sequence[PairMatch], usable: Sequence[bool]) -> np.ndarray:
@@ -70,45 +64,36 @@ def components(n: int, pairs: Sequence[PairMatch], usable: Sequence[bool]) -> np
     return np.where(np.asarray(usable), labels, -1)
 
 
-def _params(model: str, S: np.ndarray) -> np.ndarray:
-    if model == "similarity":
-        return np.array([S[0, 0], S[1, 0], S[0, 2], S[1, 2]])
-    return np.array([S[0, 0], S[0, 1], S[1, 0], S[1, 1], S[0, 2], S[1, 2]])
+def _params(S: np.ndarray) -> np.ndarray:
+    return np.array([S[0, 0], S[1, 0], S[0, 2], S[1, 2]])
 
 
-def _design(model: str, p: np.ndarray):
+def _design(p: np.ndarray):
     """d S(p) / d params for the x and y components, shape (N, k) each."""
     px, py = p[:, 0], p[:, 1]
     one, zero = np.ones_like(px), np.zeros_like(px)
-    if model == "similarity":
-        return np.stack([px, -py, one, zero], 1), np.stack([py, px, zero, one], 1)
-    return np.stack([px, py, zero, zero, one, zero], 1), np.stack([zero, zero, px, py, zero, one], 1)
+    return np.stack([px, -py, one, zero], 1), np.stack([py, px, zero, one], 1)
 
 
-def _log_scale_grad(model: str, q: np.ndarray):
+def _log_scale_grad(q: np.ndarray):
     """(scale, d log(scale) / d params) per frame."""
-    if model == "similarity":
-        s2 = q[:, 0] ** 2 + q[:, 1] ** 2
-        g = np.zeros_like(q)
-        g[:, 0], g[:, 1] = q[:, 0] / s2, q[:, 1] / s2
-        return np.sqrt(s2), g
-    det = q[:, 0] * q[:, 3] - q[:, 1] * q[:, 2]
+    s2 = q[:, 0] ** 2 + q[:, 1] ** 2
     g = np.zeros_like(q)
-    g[:, 0], g[:, 1], g[:, 2], g[:, 3] = q[:, 3], -q[:, 2], -q[:, 1], q[:, 0]
-    return np.sqrt(np.abs(det)), 0.5 * g / det[:, None]
+    g[:, 0], g[:, 1] = q[:, 0] / s2, q[:, 1] / s2
+    return np.sqrt(s2), g
 
 
-def refine(n: int, pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
-           cx: float, cy: float, model: str = "similarity", match_sigma_px: float = 1.0,
+def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
+           cx: float, cy: float, match_sigma_px: float = 1.0,
            points_per_pair: int = 30, gauge: Optional[int] = None, iterations: int = 20,
            robust_scale: float = 2.0) -> Placement:
-    """Robust Gauss-Newton over all frames' S_i (W_i = S_i . F), analytic Jacobian, IRLS weights.
+    """Robust Gauss-Newton over all frames' similarities S_i (W_i = S_i . F), analytic Jacobian, IRLS.
 
     Pair residuals are measured in pixels, (S_i(p_i) - S_j(p_j)) / sqrt(s_i s_j) with s the
     transforms' scales, so shrinking the block does not lower them (no scale collapse);
     priors are in ground units divided by their sigma; soft-L1 weights tame outliers.
     """
-    k = N_PARAMS[model]
+    k = 4
     frames = sorted(initial)
     col = {f: c for c, f in enumerate(frames)}
     nf = len(frames)
@@ -137,16 +122,16 @@ def refine(n: int, pairs: Sequence[PairMatch], priors: Sequence[Prior], initial:
     PR_UV = transforms.apply(F, np.array([p.uv for p in pr], float)) if pr else np.zeros((0, 2))
     PR_XY = np.array([p.xy for p in pr], float).reshape(-1, 2)
     PR_S = np.array([p.sigma for p in pr], float)
-    dix, diy = _design(model, PI)
-    djx, djy = _design(model, PJ)
-    dpx, dpy = _design(model, PR_UV)
-    q = np.stack([_params(model, initial[f] @ Finv) for f in frames])
+    dix, diy = _design(PI)
+    djx, djy = _design(PJ)
+    dpx, dpy = _design(PR_UV)
+    q = np.stack([_params(initial[f] @ Finv) for f in frames])
     q_gauge = q[col[gauge]].copy() if gauge is not None else None
     m = len(PI)
     prow = np.repeat(np.arange(m), k)
 
     def residuals(q):
-        s, g = _log_scale_grad(model, q)
+        s, g = _log_scale_grad(q)
         Di = np.stack([(dix * q[CI]).sum(1), (diy * q[CI]).sum(1)], 1)
         Dj = np.stack([(djx * q[CJ]).sum(1), (djy * q[CJ]).sum(1)], 1)
         nrm = 1.0 / (np.sqrt(s[CI] * s[CJ]) * match_sigma_px)
@@ -197,7 +182,7 @@ def refine(n: int, pairs: Sequence[PairMatch], priors: Sequence[Prior], initial:
         sel = PAIR == idx
         pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(rp[sel] ** 2, 1)))) * match_sigma_px
     prior_res = {p.frame: rg[m_] * p.sigma for m_, p in enumerate(pr)}
-    out = {f: _to_matrix(model, q[col[f]]) @ F for f in frames}
+    out = {f: _to_matrix(q[col[f]]) @ F for f in frames}
     return Placement(out, {}, pair_rms, prior_res, [])
 
 
@@ -224,3 +209,156 @@ def incremental(n: int, pairs: Sequence[PairMatch], start: int, W0: np.ndarray) 
         else:
             placed[k] = placed[best.j] @ np.linalg.inv(best.transform)
     return placed
+
+
+def _rotations(q: np.ndarray) -> np.ndarray:
+    """World-from-camera rotations (N, 3, 3) for yaw (image-top heading), pitch and roll (rad)."""
+    yaw, a, b = q[:, 3], q[:, 4], q[:, 5]
+    s, c = np.sin(yaw), np.cos(yaw)
+    base = np.zeros((len(q), 3, 3))
+    base[:, 0, 0], base[:, 0, 1] = c, -s
+    base[:, 1, 0], base[:, 1, 1] = -s, -c
+    base[:, 2, 2] = -1.0
+    rx = np.zeros_like(base)
+    rx[:, 0, 0] = 1.0
+    rx[:, 1, 1], rx[:, 1, 2] = np.cos(a), -np.sin(a)
+    rx[:, 2, 1], rx[:, 2, 2] = np.sin(a), np.cos(a)
+    ry = np.zeros_like(base)
+    ry[:, 1, 1] = 1.0
+    ry[:, 0, 0], ry[:, 0, 2] = np.cos(b), np.sin(b)
+    ry[:, 2, 0], ry[:, 2, 2] = -np.sin(b), np.cos(b)
+    return base @ ry @ rx
+
+
+def pose_homography(q: np.ndarray, fx: float, fy: float, cx: float, cy: float) -> np.ndarray:
+    """Undistorted pixel -> ground (z = 0) homography of a camera pose [x, y, h, yaw, pitch, roll]."""
+    R = _rotations(q[None])[0]
+    Kinv = np.linalg.inv(np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1.0]]))
+    # ground = C + h * d_xy / (-d_z) with d = R K^-1 p  ->  [x; y; 1] ~ [h*I2 | C] stacked over -d_z
+    M = np.array([[q[2], 0, 0], [0, q[2], 0], [0, 0, 0.0]]) @ R
+    M[2] = -R[2]
+    M[0] += q[0] * (-R[2])
+    M[1] += q[1] * (-R[2])
+    return M @ Kinv
+
+
+def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
+                 fx: float, fy: float, cx: float, cy: float, match_sigma_px: float = 1.0,
+                 points_per_pair: int = 30, gauge: Optional[int] = None, tilt_sigma_deg: float = 3.0,
+                 iterations: int = 15, robust_scale: float = 2.0) -> Placement:
+    """Planar bundle adjustment: each frame a camera pose (x, y, height, yaw, pitch, roll) over the
+    ground plane, so small tilts are modelled instead of absorbed as drift. Starts from
+    similarity transforms `initial`; pair residuals in pixels; Gauss-Newton with IRLS weights."""
+    frames = sorted(initial)
+    col = {f: c for c, f in enumerate(frames)}
+    nf, k = len(frames), 6
+    f_mean = math.sqrt(fx * fy)
+    rng = np.random.default_rng(0)
+    ri, rj, ci, cj, pair_of = [], [], [], [], []
+    for idx, p in enumerate(pairs):
+        if p.i not in col or p.j not in col:
+            continue
+        sel = np.arange(len(p.src))
+        if len(sel) > points_per_pair:
+            sel = np.sort(rng.choice(sel, points_per_pair, replace=False))
+        ri.append(p.dst[sel])
+        rj.append(p.src[sel])
+        ci.append(np.full(len(sel), col[p.i]))
+        cj.append(np.full(len(sel), col[p.j]))
+        pair_of.append(np.full(len(sel), idx))
+    if not ri:
+        raise ValueError("no pair constraints among the frames to refine")
+
+    def rays(uv):
+        return np.c_[(uv[:, 0] - cx) / fx, (uv[:, 1] - cy) / fy, np.ones(len(uv))]
+
+    RI, RJ = rays(np.concatenate(ri)), rays(np.concatenate(rj))
+    CI, CJ, PAIR = np.concatenate(ci), np.concatenate(cj), np.concatenate(pair_of)
+    pr = [p for p in priors if p.frame in col]
+    PR_C = np.array([col[p.frame] for p in pr], int)
+    PR_R = rays(np.array([p.uv for p in pr], float)) if pr else np.zeros((0, 3))
+    PR_XY = np.array([p.xy for p in pr], float).reshape(-1, 2)
+    PR_S = np.array([p.sigma for p in pr], float)
+    q = np.zeros((nf, k))
+    for f in frames:
+        W = initial[f]
+        s = math.sqrt(abs(np.linalg.det(W[:2, :2])))
+        up = W[:2, :2] @ np.array([0.0, -1.0])
+        centre = transforms.apply(W, np.array([[cx, cy]]))[0]
+        q[col[f]] = [centre[0], centre[1], s * f_mean, math.atan2(up[0], up[1]), 0.0, 0.0]
+    q_gauge = q[col[gauge]].copy() if gauge is not None else None
+    tilt_sigma = math.radians(tilt_sigma_deg)
+
+    def ground(qa, idx, r):
+        R = _rotations(qa)[idx]
+        d = np.einsum("nij,nj->ni", R, r)
+        h = qa[idx, 2]
+        return qa[idx, :2] + (h / -d[:, 2])[:, None] * d[:, :2]
+
+    def pair_res(qi, qj):
+        gi, gj = ground(qi, CI, RI), ground(qj, CJ, RJ)
+        nrm = f_mean / (np.sqrt(qi[CI, 2] * qj[CJ, 2]) * match_sigma_px)
+        return (gi - gj) * nrm[:, None]
+
+    def prior_res(qa):
+        return (ground(qa, PR_C, PR_R) - PR_XY) / PR_S[:, None] if len(pr) else np.zeros((0, 2))
+
+    m = len(RI)
+    eps = np.array([1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6])
+    for _ in range(iterations):
+        r0 = pair_res(q, q)
+        wp = np.sqrt(1.0 / np.sqrt(1.0 + np.sum(r0 ** 2, 1) / robust_scale ** 2))
+        rows_l, cols_l, vals_l = [], [], []
+        for role, cidx in ((0, CI), (1, CJ)):
+            for p_ in range(k):
+                dq = np.zeros_like(q)
+                dq[:, p_] = eps[p_]
+                rp = pair_res(q + dq, q) if role == 0 else pair_res(q, q + dq)
+                d = (rp - r0) / eps[p_] * wp[:, None]
+                for comp in (0, 1):
+                    rows_l.append(np.arange(m) * 2 + comp)
+                    cols_l.append(cidx * k + p_)
+                    vals_l.append(d[:, comp])
+        J = sparse.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))),
+                              shape=(2 * m, k * nf))
+        r = (r0 * wp[:, None]).ravel()
+        blocks, rhs = [J], [r]
+        if len(pr):
+            g0 = prior_res(q)
+            wg = np.sqrt(1.0 / np.sqrt(1.0 + np.sum(g0 ** 2, 1) / robust_scale ** 2))
+            rows_l, cols_l, vals_l = [], [], []
+            for p_ in range(k):
+                dq = np.zeros_like(q)
+                dq[:, p_] = eps[p_]
+                d = (prior_res(q + dq) - g0) / eps[p_] * wg[:, None]
+                for comp in (0, 1):
+                    rows_l.append(np.arange(len(pr)) * 2 + comp)
+                    cols_l.append(PR_C * k + p_)
+                    vals_l.append(d[:, comp])
+            blocks.append(sparse.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))),
+                                            shape=(2 * len(pr), k * nf)))
+            rhs.append((g0 * wg[:, None]).ravel())
+        tilt_rows = np.arange(2 * nf)
+        tilt_cols = (np.arange(nf)[:, None] * k + np.array([4, 5])).ravel()
+        blocks.append(sparse.csr_matrix((np.full(2 * nf, 1.0 / tilt_sigma), (tilt_rows, tilt_cols)), shape=(2 * nf, k * nf)))
+        rhs.append(q[:, 4:6].ravel() / tilt_sigma)
+        if gauge is not None:
+            g_cols = col[gauge] * k + np.arange(4)
+            blocks.append(sparse.csr_matrix((np.full(4, 1e3), (np.arange(4), g_cols)), shape=(4, k * nf)))
+            rhs.append((q[col[gauge], :4] - q_gauge[:4]) * 1e3)
+        A = sparse.vstack(blocks).tocsr()
+        b = np.concatenate(rhs)
+        N = (A.T @ A).toarray()
+        N[np.diag_indices_from(N)] *= 1.0 + 1e-6
+        step = np.linalg.solve(N, -(A.T @ b)).reshape(nf, k)
+        q = q + step
+        if np.abs(step[:, :3]).max() < 1e-4 and np.abs(step[:, 3:]).max() < 1e-7:
+            break
+    res = pair_res(q, q)
+    pair_rms = {}
+    for idx in np.unique(PAIR):
+        sel = PAIR == idx
+        pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(res[sel] ** 2, 1)))) * match_sigma_px
+    prior = prior_res(q)
+    out = {f: pose_homography(q[col[f]], fx, fy, cx, cy) for f in frames}
+    return Placement(out, {}, pair_rms, {p.frame: prior[m_] * p.sigma for m_, p in enumerate(pr)}, [])

@@ -10,7 +10,11 @@ from uavmosaic.core.errors import InputError
 from uavmosaic.core.evaluate import evaluate_mosaic
 from uavmosaic.core.orthomosaic import MosaicConfig, build_orthomosaic
 
-FLIGHT = dict(width=480, height=360, lines=2, frames_per_line=8, buildings=6, seed=5, water=False)
+FLIGHT = dict(width=480, height=360, lines=3, frames_per_line=14, buildings=15, seed=5, water=False,
+              terrain_relief_m=0.0)
+STRIP = dict(width=480, height=360, lines=1, frames_per_line=24, buildings=10, seed=11, water=False,
+             terrain_relief_m=0.0)
+N = 42
 
 
 @pytest.fixture(scope="module")
@@ -30,31 +34,33 @@ def mosaic(flight, tmp_path_factory):
 def test_outputs_are_layers_gis_can_open(mosaic, flight):
     import geopandas as gpd
 
-    assert mosaic.placed == 16 and mosaic.skipped == 0
+    assert mosaic.placed == N and mosaic.skipped == 0
     with rasterio.open(mosaic.output) as src:
         assert src.crs.to_epsg() == int(flight.crs.split(":")[1])
         assert src.count == 4 and src.overviews(1)
         alpha = src.read(4)
         assert 0.5 < (alpha > 0).mean() < 1.0
     fp = gpd.read_file(mosaic.footprints)
-    assert len(fp) == 16 and fp.placed.all() and (fp.confidence > 1).all()
-    assert len(gpd.read_file(mosaic.seams)) >= 16
+    assert len(fp) == N and fp.placed.all() and (fp.confidence > 1).all()
+    assert len(gpd.read_file(mosaic.seams)) >= N
     with rasterio.open(mosaic.disparity_map) as src:
         assert src.count == 3 and src.crs is not None
     report = json.loads(open(mosaic.report).read())
-    assert report["format"] == "uavmosaic-report" and len(report["frames"]) == 16
+    assert report["format"] == "uavmosaic-report" and len(report["frames"]) == N
     assert all(f["to_mosaic"] is not None for f in report["frames"])
     header = open(mosaic.confidence_csv).readline().strip().split(",")
-    assert header[0] == "file" and len(header) == 17
+    assert header[0] == "file" and len(header) == N + 1
 
 
 def test_geometry_against_truth(mosaic, flight):
+    """Issue targets on a 3-line, 42-frame flight (GPS sigma 1.5 m, bias 1 m, 0.5 deg tilt jitter):
+    relative error <= 1 GSD; absolute error better than each frame at its own GPS position (it
+    cannot beat the flight's mean GPS error without GCPs)."""
     acc = evaluate_mosaic(mosaic.report, flight.out_dir)
-    assert acc.points > 500
-    # measured figures are recorded in the issue notes; these bounds fail on any real regression
-    assert acc.relative_rmse_gsd < 4.0, acc
-    assert acc.absolute_rmse_m < acc.gps_only_rmse_m + 0.5, acc
-    assert acc.checkpoint_rmse_m < 4.0, acc
+    assert acc.points > 2000
+    assert acc.relative_rmse_gsd <= 1.0, acc
+    assert acc.absolute_rmse_m < 0.9 * acc.gps_only_rmse_m, acc
+    assert acc.mu_mean > 0.97, acc
 
 
 def test_mosaic_matches_truth_orthophoto_locally(mosaic, flight):
@@ -75,13 +81,30 @@ def test_mosaic_matches_truth_orthophoto_locally(mosaic, flight):
     assert offset_m < 4.0
 
 
-def test_pixel_space_mosaic_without_gps(flight, tmp_path):
-    cfg = MosaicConfig(images=flight.images_dir, output=str(tmp_path / "px.tif"), camera_file=flight.camera_json,
+@pytest.fixture(scope="module")
+def strip(tmp_path_factory):
+    return sim.run_simulation(sim.SimulationConfig(**STRIP), tmp_path_factory.mktemp("strip"))
+
+
+def test_similarity_deforms_less_than_projective_over_a_strip(strip, tmp_path):
+    """Paper 002: over a loop-free incremental strip similarity keeps shape better (mu closer to 1)."""
+    mu = {}
+    for model in ("similarity", "projective"):
+        cfg = MosaicConfig(images=strip.images_dir, output=str(tmp_path / f"{model}.tif"), model=model,
+                           camera_file=strip.camera_json, global_refinement=False, workers=1)
+        mu[model] = evaluate_mosaic(build_orthomosaic(cfg).report, strip.out_dir).mu_mean
+    assert mu["similarity"] > mu["projective"], mu
+
+
+def test_pixel_space_mosaic_without_gps(strip, tmp_path):
+    cfg = MosaicConfig(images=strip.images_dir, output=str(tmp_path / "px.tif"), camera_file=strip.camera_json,
                        use_gps=False, workers=1)
     res = build_orthomosaic(cfg)
-    assert res.crs is None and res.placed == 16
+    assert res.crs is None and res.placed == 24
     with rasterio.open(res.output) as src:
         assert src.crs is None
+    report = json.loads(open(res.report).read())
+    assert report["crs"] is None and abs(report["gsd"] - 1.0) < 0.05
 
 
 def test_bad_inputs_have_clear_errors(tmp_path, flight):
