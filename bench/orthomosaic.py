@@ -1,0 +1,133 @@
+"""Speed, memory and accuracy of build_orthomosaic against OpenCV's stitcher (SCANS mode), same run.
+
+    python bench/orthomosaic.py                 # 42 frames of 1600x1200, ours vs cv2.Stitcher
+    python bench/orthomosaic.py --scale 50 100 200   # time and peak memory as the survey grows
+
+Prints figures; asserts nothing. Each measured run is a child process so peak RSS is its own.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _package_path() -> str:
+    link_dir = Path(tempfile.gettempdir()) / f"uavmosaic-bench-{os.getuid()}"
+    link_dir.mkdir(exist_ok=True)
+    link = link_dir / "uavmosaic"
+    if not link.exists():
+        link.symlink_to(ROOT)
+    return str(link_dir)
+
+
+def _child(code: str, *args: str) -> dict:
+    """Run `code` in a fresh interpreter; returns its JSON plus wall time and peak RSS (MB)."""
+    env = {**os.environ, "PYTHONPATH": _package_path()}
+    t = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - t
+    if out.returncode != 0:
+        return {"error": out.stderr.strip().splitlines()[-1] if out.stderr else "failed", "wall_s": wall}
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    res["wall_s"] = wall
+    return res
+
+
+SIMULATE = """
+import json, sys
+from uavmosaic.core.simulate import SimulationConfig, run_simulation
+lines, per_line, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+r = run_simulation(SimulationConfig(lines=lines, frames_per_line=per_line, water=False), out)
+print(json.dumps({"frames": r.frames}))
+"""
+
+OURS = """
+import json, resource, sys, time
+from uavmosaic.core.orthomosaic import MosaicConfig, build_orthomosaic
+from uavmosaic.core.evaluate import evaluate_mosaic
+flight, out = sys.argv[1], sys.argv[2]
+t = time.perf_counter()
+r = build_orthomosaic(MosaicConfig(images=flight + "/images", output=out, camera_file=flight + "/truth/camera.json"))
+dt = time.perf_counter() - t
+acc = evaluate_mosaic(r.report, flight)
+print(json.dumps({"seconds": dt, "placed": r.placed, "timings": r.timings,
+                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "relative_gsd": acc.relative_rmse_gsd, "absolute_m": acc.absolute_rmse_m,
+                  "gps_only_m": acc.gps_only_rmse_m}))
+"""
+
+STITCHER = """
+import json, resource, sys, time, glob
+import cv2
+files = sorted(glob.glob(sys.argv[1] + "/images/*.jpg"))
+t = time.perf_counter()
+imgs = [cv2.imread(f) for f in files]
+st = cv2.Stitcher_create(cv2.Stitcher_SCANS)
+status, pano = st.stitch(imgs)
+dt = time.perf_counter() - t
+print(json.dumps({"seconds": dt, "status": int(status), "frames": len(files),
+                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def flight(cache: Path, lines: int, per_line: int) -> Path:
+    d = cache / f"flight_{lines}x{per_line}"
+    if not (d / "truth" / "poses.json").is_file():
+        r = _child(SIMULATE, str(lines), str(per_line), str(d))
+        if "error" in r:
+            sys.exit(f"simulation failed: {r['error']}")
+    return d
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench"))
+    ap.add_argument("--scale", nargs="*", type=int, help="frame counts for the growth table")
+    ap.add_argument("--no-stitcher", action="store_true")
+    a = ap.parse_args()
+    cache = Path(a.cache)
+    cache.mkdir(parents=True, exist_ok=True)
+    print(f"machine: {os.cpu_count()} cores; python {sys.version.split()[0]}")
+    if a.scale:
+        print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'peak MB':>8}")
+        for n in a.scale:
+            d = flight(cache, 4, max(1, n // 4))
+            r = _child(OURS, str(d), str(d / "bench.tif"))
+            if "error" in r:
+                print(f"{n:>7} failed: {r['error']}")
+                continue
+            print(f"{r['placed']:>7} {r['seconds']:>8.1f} {r['placed'] / r['seconds']:>9.2f} {r['peak_mb']:>8.0f}")
+        return
+    d = flight(cache, 3, 14)
+    ours = _child(OURS, str(d), str(d / "bench.tif"))
+    if "error" in ours:
+        sys.exit(f"build_orthomosaic failed: {ours['error']}")
+    fps = ours["placed"] / ours["seconds"]
+    print(f"build_orthomosaic: {ours['placed']} frames 1600x1200 in {ours['seconds']:.1f} s = {fps:.2f} frames/s, "
+          f"peak {ours['peak_mb']:.0f} MB")
+    print("  stages (s): " + ", ".join(f"{k} {v:.1f}" for k, v in ours["timings"].items()))
+    print(f"  accuracy: relative {ours['relative_gsd']:.2f} GSD, absolute {ours['absolute_m']:.2f} m "
+          f"(GPS only {ours['gps_only_m']:.2f} m)")
+    if a.no_stitcher:
+        return
+    st = _child(STITCHER, str(d))
+    if "error" in st:
+        print(f"cv2.Stitcher (SCANS): failed: {st['error']}")
+        return
+    sfps = st["frames"] / st["seconds"]
+    ok = "ok" if st["status"] == 0 else f"status {st['status']} (no panorama)"
+    print(f"cv2.Stitcher (SCANS): {st['frames']} frames in {st['seconds']:.1f} s = {sfps:.2f} frames/s, "
+          f"peak {st['peak_mb']:.0f} MB, {ok}")
+    print(f"throughput ratio ours / stitcher: {fps / sfps:.2f}x")
+
+
+if __name__ == "__main__":
+    main()

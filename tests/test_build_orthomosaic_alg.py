@@ -1,0 +1,56 @@
+"""uavmosaic:build_orthomosaic: parameters -> MosaicConfig, and full runs through QGIS."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytestmark = pytest.mark.qgis
+
+ALG = "uavmosaic:build_orthomosaic"
+
+
+@pytest.fixture(scope="module")
+def flight(tmp_path_factory):
+    from uavmosaic.core.simulate import SimulationConfig, run_simulation
+
+    cfg = SimulationConfig(width=320, height=240, lines=2, frames_per_line=5, buildings=4, water=False, seed=2)
+    return run_simulation(cfg, tmp_path_factory.mktemp("alg_flight"))
+
+
+def test_parameter_values_build_the_core_config():
+    from uavmosaic.core.orthomosaic import MosaicConfig
+    from uavmosaic.processing.algorithms.build_orthomosaic import mosaic_config
+
+    values = {"INPUT": "/photos", "OUTPUT": "/out/m.tif", "CAMERA": "", "FEATURES": 1, "MODEL": 2,
+              "USE_GPS": False, "CRS": "EPSG:32630", "NEIGHBOURS": 4, "RATIO": 0.7, "HFOV": 70.0,
+              "DISPARITY_PX": 0.0, "GSD": None, "FOOTPRINTS": "/out/f.gpkg"}
+    cfg = mosaic_config(values)
+    assert cfg == MosaicConfig(images="/photos", output="/out/m.tif", method="orb", model="projective",
+                               use_gps=False, crs="EPSG:32630", neighbours=4, ratio=0.7, hfov_deg=70.0,
+                               disparity_px=0.0, footprints="/out/f.gpkg")
+
+
+def test_run_through_qgis_process(qgis_process: Any, flight, tmp_path: Path):
+    import geopandas as gpd
+    import rasterio
+
+    out = tmp_path / "mosaic.tif"
+    answer = qgis_process(ALG, INPUT=flight.images_dir, CAMERA=flight.camera_json, OUTPUT=str(out),
+                          FOOTPRINTS=str(tmp_path / "fp.gpkg"), REPORT=str(tmp_path / "r.json"))
+    res = answer["results"]
+    assert res["OUTPUT"] == str(out) and int(res["PLACED"]) == 10 and int(res["SKIPPED"]) == 0
+    with rasterio.open(out) as src:
+        assert src.crs.to_string() == flight.crs and src.count == 4
+    assert len(gpd.read_file(res["FOOTPRINTS"])) == 10
+
+
+def test_run_through_processing_with_bad_folder(qgis_app: Any, tmp_path: Path):
+    import processing
+    from qgis.core import QgsProcessingException
+
+    with pytest.raises(QgsProcessingException, match="no photos"):
+        processing.run(ALG, {"INPUT": str(tmp_path), "OUTPUT": str(tmp_path / "m.tif"),
+                             "FOOTPRINTS": str(tmp_path / "f.gpkg"), "REPORT": str(tmp_path / "r.json")})
+    assert not (tmp_path / "m.tif").exists()
