@@ -49,6 +49,8 @@ class MosaicConfig:
     disparity_px: Optional[float] = None
     gps_sigma_m: float = 2.0
     use_gps: bool = True
+    gcp_file: Optional[str] = None
+    gcp_sigma_m: float = 0.05
     global_refinement: bool = True
     estimate_tilt: bool = True
     height_m: Optional[float] = None
@@ -127,6 +129,9 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     if not cfg.use_gps:
         survey = Survey([f.__class__(f.index, f.path, f.meta, None, f.height, f.skip_reason)
                          for f in survey.frames], None, np.zeros(2))
+    gcps = None
+    if cfg.gcp_file:
+        survey, gcps = _gcp_observations(cfg.gcp_file, survey)
     frames = survey.frames
     n = len(frames)
     cam = resolve_camera(cfg, survey)
@@ -163,7 +168,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     xy = None
     radius = None
     heights = [f.height for f in frames if f.height]
-    if survey.has_gps and heights:
+    if any(f.xy is not None for f in frames) and heights:
         xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
         foot = np.median(heights) / ucam.fx * max(cam.width, cam.height)
         radius = 0.8 * foot
@@ -191,7 +196,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     timings["matching"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    W, seg = _place(cfg, survey, cam, pairs, usable, reasons)
+    W, seg = _place(cfg, survey, cam, pairs, usable, reasons, gcps)
     timings["placement"] = time.perf_counter() - t
     mon.step(0.65)
     if not W:
@@ -199,7 +204,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
                                 "; ".join(f"{frames[k].name}: {r}" for k, r in sorted(reasons.items())[:5]))
 
     t = time.perf_counter()
-    scales = [math.sqrt(abs(np.linalg.det(Wi[:2, :2]))) for Wi in W.values()]
+    scales = [placement.local_scale_heading(Wi, ucam.cx, ucam.cy)[0] for Wi in W.values()]
     gsd = cfg.gsd_m or float(np.median(scales))
     if cfg.gsd_m is not None and cfg.gsd_m <= 0:
         raise InputError(f"output GSD must be positive, got {cfg.gsd_m}")
@@ -227,6 +232,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     timings["layers"] = time.perf_counter() - t
     report_path = Path(cfg.report) if cfg.report else out.with_suffix(".json")
     report = _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid, gains, timings)
+    report["gcps"] = _gcp_residuals(gcps or [], W, cam, frames)
     with atomic_path(report_path) as tmp:
         tmp.write_text(json.dumps(report, indent=1), encoding="utf-8")
     mon.step(1.0)
@@ -236,7 +242,35 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
                         report["crs"], gsd, timings)
 
 
-def _place(cfg, survey, cam, pairs, usable, reasons):
+def _gcp_observations(path: str, survey: Survey):
+    """Usable GCP observations made in the photos, as (frame index, pixel, local map xy, name);
+    a survey without GPS takes the GCPs' CRS, so GCPs alone georeference it."""
+    from pyproj import Transformer
+
+    from .gcp import flag_duplicates, read_gcps
+
+    gcps = flag_duplicates(read_gcps(path))
+    if gcps.crs is None:
+        raise InputError(f"{path}: the GCPs have no CRS; put one on the first line (e.g. EPSG:32630)")
+    by_name = {f.name: f.index for f in survey.frames}
+    obs = [o for o in gcps.observations if o.usable and o.role != "check" and o.image in by_name]
+    if not obs:
+        raise InputError(f"{path}: no usable GCP observation names a photo of this survey")
+    pts = np.array([[o.map_x, o.map_y] for o in obs])
+    if survey.crs is None:
+        crs = CRS.from_user_input(gcps.crs)
+        if not crs.is_projected:
+            raise InputError(f"{path}: GCP CRS {gcps.crs} is not projected; the mosaic needs metres")
+        survey = Survey(survey.frames, crs, pts.mean(axis=0))
+    else:
+        t = Transformer.from_crs(CRS.from_user_input(gcps.crs), survey.crs, always_xy=True)
+        pts = np.stack(t.transform(pts[:, 0], pts[:, 1]), axis=1)
+    local = pts - survey.origin
+    log.info("%d GCP observations of %d points constrain the placement", len(obs), len({o.name for o in obs}))
+    return survey, [(by_name[o.image], (o.pixel_x, o.pixel_y), tuple(xy), o.name) for o, xy in zip(obs, local)]
+
+
+def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
     """Solve each connected segment; frames without a verified pair are skipped with a reason."""
     frames = survey.frames
     n = len(frames)
@@ -266,6 +300,14 @@ def _place(cfg, survey, cam, pairs, usable, reasons):
             if survey.has_gps and f.xy is not None:
                 sig = max(f.meta.rtk_std_lat or 0, f.meta.rtk_std_lon or 0) or cfg.gps_sigma_m
                 priors.append(placement.Prior(k, (ucam.cx, ucam.cy), tuple(f.xy), sig))
+        for k, uv, xy, name in gcps or []:
+            if k in members:
+                und = cam.undistort_pixels(np.array([uv]))[0]
+                priors.append(placement.Prior(k, tuple(und), xy, cfg.gcp_sigma_m, f"gcp {name}"))
+        if survey.has_gps and not priors:
+            for k in members:
+                reasons[k] = f"segment {s} has neither GPS positions nor GCPs to place it"
+            continue
         chain = placement.incremental(n, sub_pairs, members[0], placement.flip(ucam.cx, ucam.cy))
         A = _anchor(chain, priors, frames, ucam)
         if A is None:
@@ -312,6 +354,26 @@ def _anchor(chain, priors, frames, ucam) -> Optional[np.ndarray]:
     return A
 
 
+def _gcp_residuals(gcps, W, cam, frames) -> list:
+    """Residual of every GCP observation after placement; far-off ones are flagged with a warning."""
+    rows = []
+    for k, uv, xy, name in gcps:
+        if k not in W:
+            rows.append({"name": name, "image": frames[k].name, "residual_m": None, "flag": "frame not placed"})
+            continue
+        p = transforms.apply(W[k], cam.undistort_pixels(np.array([uv])))[0]
+        rows.append({"name": name, "image": frames[k].name, "dx": float(p[0] - xy[0]), "dy": float(p[1] - xy[1]),
+                     "residual_m": float(np.hypot(*(p - xy))), "flag": ""})
+    res = np.array([r["residual_m"] for r in rows if r["residual_m"] is not None])
+    if len(res) >= 3:
+        limit = max(5.0 * float(np.median(res)), 0.5)
+        for r in rows:
+            if r["residual_m"] is not None and r["residual_m"] > limit:
+                r["flag"] = f"residual {r['residual_m']:.2f} m far above the others (median {np.median(res):.2f} m)"
+                log.warning("GCP %s in %s: %s; it was down-weighted", r["name"], r["image"], r["flag"])
+    return rows
+
+
 def _gains(pairs, feats, W, n) -> np.ndarray:
     import cv2
 
@@ -343,12 +405,6 @@ def _write_confidence(path: Path, frames, pairs) -> None:
                 w.writerow([f.name] + [f"{v:.3f}" for v in row])
 
 
-def _yaw_of(Wk: np.ndarray) -> float:
-    """Compass heading of the image top implied by a frame -> ground transform."""
-    up = Wk[:2, :2] @ np.array([0.0, -1.0])
-    return float(math.degrees(math.atan2(up[0], up[1])) % 360.0)
-
-
 def _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid: OutputGrid, gains, timings):
     to_mosaic = {p.index: p.to_mosaic for p in placed}
     inl: Dict[int, int] = {}
@@ -362,7 +418,7 @@ def _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid: Out
     rows = []
     for f in frames:
         k = f.index
-        yaw_solved = _yaw_of(Wg[k]) if k in Wg else None
+        yaw_solved = placement.local_scale_heading(Wg[k], cam.cx, cam.cy)[1] if k in Wg else None
         yaw_meta = f.meta.yaw
         overruled = (yaw_solved is not None and yaw_meta is not None and
                      abs((yaw_solved - yaw_meta + 180) % 360 - 180) > 20)

@@ -53,6 +53,13 @@ def _to_matrix(q: np.ndarray) -> np.ndarray:
     return np.array([[a, -b, tx], [b, a, ty], [0, 0, 1.0]])
 
 
+def local_scale_heading(W: np.ndarray, u: float, v: float) -> tuple:
+    """Ground units per pixel and compass heading (deg) of the image top at pixel (u, v) of W."""
+    p0, px, pu = transforms.apply(W, np.array([[u, v], [u + 1.0, v], [u, v - 1.0]]))
+    a, b = px - p0, pu - p0
+    return math.sqrt(abs(a[0] * b[1] - a[1] * b[0])), math.degrees(math.atan2(b[0], b[1])) % 360.0
+
+
 def components(n: int, pairs: Sequence[PairMatch], usable: Sequence[bool]) -> np.ndarray:
     """Connected segment label of each frame in the verified-pair graph (-1: unusable)."""
     if n == 0:
@@ -281,11 +288,9 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
     PR_S = np.array([p.sigma for p in pr], float)
     q = np.zeros((nf, k))
     for f in frames:
-        W = initial[f]
-        s = math.sqrt(abs(np.linalg.det(W[:2, :2])))
-        up = W[:2, :2] @ np.array([0.0, -1.0])
-        centre = transforms.apply(W, np.array([[cx, cy]]))[0]
-        q[col[f]] = [centre[0], centre[1], s * f_mean, math.atan2(up[0], up[1]), 0.0, 0.0]
+        s, heading = local_scale_heading(initial[f], cx, cy)
+        centre = transforms.apply(initial[f], np.array([[cx, cy]]))[0]
+        q[col[f]] = [centre[0], centre[1], s * f_mean, math.radians(heading), 0.0, 0.0]
     q_gauge = q[col[gauge]].copy() if gauge is not None else None
     tilt_sigma = math.radians(tilt_sigma_deg)
 

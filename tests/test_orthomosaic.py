@@ -125,3 +125,15 @@ def test_brighton_beach_real_photos(shared_data, tmp_path):
     assert len(placed) >= 16, [(f["file"], f["reason"]) for f in report["frames"] if not f["placed"]]
     overruled = {f["file"] for f in report["frames"] if f["yaw_overruled"]}
     assert overruled & {f"DJI_00{n}.JPG" for n in range(24, 30)}
+
+
+def test_gcps_alone_georeference_a_flight_without_gps(flight, tmp_path):
+    """Issue 3(b): GCP observations in the photos (ODM gcp_list.txt) as weighted constraints."""
+    cfg = MosaicConfig(images=flight.images_dir, output=str(tmp_path / "gcp.tif"), camera_file=flight.camera_json,
+                       use_gps=False, gcp_file=flight.gcp_list, workers=1)
+    res = build_orthomosaic(cfg)
+    assert res.crs == flight.crs and res.placed == N
+    acc = evaluate_mosaic(res.report, flight.out_dir)
+    assert acc.absolute_rmse_m < 1.0, acc
+    report = json.loads(open(res.report).read())
+    assert len(report["gcps"]) >= 20 and not any(g["flag"] for g in report["gcps"])
