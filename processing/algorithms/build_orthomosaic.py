@@ -38,6 +38,7 @@ OPTIONAL_NUMBERS = (
     ("HEIGHT", "height_m", "Height above ground (m; instead of XMP RelativeAltitude)", 0.1, 20000.0),
     ("GSD", "gsd_m", "Output ground sampling distance (m; default: median frame GSD)", 0.0001, 1000.0),
     ("DISPARITY_PX", "disparity_px", "Disparity filter threshold (working px; 0 = off, empty = automatic)", 0.0, 1000.0),
+    ("GCP_SIGMA", "gcp_sigma_m", "GCP accuracy (m)", 0.001, 100.0),
 )
 
 
@@ -47,6 +48,8 @@ def mosaic_config(values: Dict[str, Any]) -> MosaicConfig:
     kw.update({field: values[key] for key, field, *_ in OPTIONAL_NUMBERS if values.get(key) is not None})
     return MosaicConfig(
         images=values["INPUT"], output=values["OUTPUT"], camera_file=values.get("CAMERA") or None,
+        gcp_file=values.get("GCPS") or None, global_refinement=values.get("GLOBAL_REFINEMENT", True),
+        estimate_tilt=values.get("ESTIMATE_TILT", True),
         method=FEATURES[values.get("FEATURES", 0)], model=MODELS[values.get("MODEL", 0)],
         use_gps=values.get("USE_GPS", True), crs=values.get("CRS") or None, cog=values.get("COG", False),
         footprints=values.get("FOOTPRINTS") or None, seams=values.get("SEAMS") or None,
@@ -59,6 +62,7 @@ class BuildOrthomosaic(UavAlgorithm):
     NAME = "build_orthomosaic"
     DISPLAY_NAME = "Build orthomosaic"
     GROUP = "mosaicking"
+    OUTPUT_STYLES = {"OUTPUT": "mosaic_alpha.qml", "FOOTPRINTS": "footprints_confidence.qml"}
     HELP = {
         "short": "Builds a georeferenced orthomosaic from a folder of nadir drone photos: features "
         "(SIFT/ORB/AKAZE) matched over a window of n neighbours plus GPS-nearest frames of other "
@@ -71,7 +75,14 @@ class BuildOrthomosaic(UavAlgorithm):
         "FEATURES": "Feature detector: SIFT (default, most robust), ORB (fastest) or AKAZE.",
         "MODEL": "Pairwise transform model: similarity keeps distances over long strips (paper 002), "
         "affine adds shear, projective models tilt but drifts (chained only).",
-        "USE_GPS": "Anchor the mosaic with the photos' GPS; off: a mosaic in pixel space without CRS.",
+        "USE_GPS": "Anchor the mosaic with the photos' GPS; off: GCPs only, or a mosaic in pixel space without CRS.",
+        "GCPS": "Optional GCPs observed in the photos (ODM gcp_list.txt, QGIS .points or a point layer naming "
+        "the image): weighted constraints of the refinement, so a flight without GPS comes out georeferenced.",
+        "GCP_SIGMA": "Accuracy of the GCP observations in metres (their weight against GPS and matches).",
+        "GLOBAL_REFINEMENT": "Refine all frames together by robust least squares (default); off: the "
+        "incremental chain only, as a fast preview or for comparisons with paper 002.",
+        "ESTIMATE_TILT": "Model each camera's small tilt (planar bundle adjustment of poses) after the "
+        "similarity refinement.",
         "CRS": "Output CRS (projected). Empty: the UTM zone of the photos' GPS centroid.",
         "COG": "Write a Cloud-Optimized GeoTIFF.",
         "NEIGHBOURS": "Each frame is matched with the n frames before and after it (paper 000: n = 7).",
@@ -108,6 +119,12 @@ class BuildOrthomosaic(UavAlgorithm):
         self.addParameter(QgsProcessingParameterEnum("MODEL", self.tr("Transform model"),
                                                      [self.tr(m) for m in MODELS], defaultValue=0))
         self.addParameter(QgsProcessingParameterBoolean("USE_GPS", self.tr("Use GPS"), True))
+        self.addParameter(QgsProcessingParameterFile("GCPS", self.tr("GCP observations"), optional=True,
+                                                     fileFilter=self.tr("GCP files (*.txt *.points *.gpkg)")))
+        for key, label in (("GLOBAL_REFINEMENT", "Global refinement"), ("ESTIMATE_TILT", "Estimate camera tilt")):
+            p = QgsProcessingParameterBoolean(key, self.tr(label), True)
+            p.setFlags(p.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+            self.addParameter(p)
         self.addParameter(QgsProcessingParameterCrs("CRS", self.tr("Output CRS"), optional=True))
         for key, field, label, integer, lo, hi, advanced in NUMBERS:
             kind = QgsProcessingParameterNumber.Integer if integer else QgsProcessingParameterNumber.Double
@@ -142,6 +159,9 @@ class BuildOrthomosaic(UavAlgorithm):
             "FEATURES": self.parameterAsEnum(parameters, "FEATURES", context),
             "MODEL": self.parameterAsEnum(parameters, "MODEL", context),
             "USE_GPS": self.parameterAsBoolean(parameters, "USE_GPS", context),
+            "GCPS": self.parameterAsFile(parameters, "GCPS", context),
+            "GLOBAL_REFINEMENT": self.parameterAsBoolean(parameters, "GLOBAL_REFINEMENT", context),
+            "ESTIMATE_TILT": self.parameterAsBoolean(parameters, "ESTIMATE_TILT", context),
             "CRS": crs.authid() or crs.toWkt() if crs.isValid() else None,
             "COG": self.parameterAsBoolean(parameters, "COG", context),
             "OUTPUT": self.parameterAsOutputLayer(parameters, "OUTPUT", context),
