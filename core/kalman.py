@@ -21,7 +21,7 @@ F_VO = np.diag([1.0, 1.0, 0.0, 0.0])
 CHI2_2DOF_999 = 13.8155
 
 
-@dataclass
+@dataclass(frozen=True)
 class KalmanConfig:
     """Noise levels: acceleration (process) per frame, and the gate applied to fixes."""
 

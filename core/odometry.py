@@ -205,7 +205,8 @@ def ground_axes(yaw_deg: float) -> np.ndarray:
     return np.array([[c, -s], [-s, -c]])
 
 
-def ground_offsets(normalized: np.ndarray, yaw: float, height: float, tilt: Tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+def ground_offsets(normalized: np.ndarray, yaw: float, height: float,
+                   tilt: Tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
     """Ground offsets (east, north) in metres from the camera's nadir point to the points seen at `normalized`.
 
     Pinhole rays rotated by the attitude (heading, and the pitch/roll offsets from nadir when the

@@ -23,7 +23,8 @@ import numpy as np
 from .camera import Camera
 from .errors import InputError
 from .fileio import atomic_path
-from .odometry import Features, detect, equalize, feature_kind, ground_axes
+from .camera import rotation_nadir
+from .odometry import Features, detect, equalize, feature_kind, ground_offsets
 from .progress import Monitor, as_monitor
 
 log = logging.getLogger(__name__)
@@ -49,6 +50,7 @@ class ReferenceConfig:
     min_inliers: int = 12
     ransac_px: float = 4.0
     max_candidates: int = 3000  # reference keypoints matched per frame: the nearest to the prediction
+    max_tilt_error_deg: float = 2.0  # resection attitude vs the reported one, beyond which eq. 11 is used
 
     def __post_init__(self) -> None:
         feature_kind(self.feature)
@@ -88,7 +90,6 @@ class ReferenceImage:
 
 def native_resolution(path: str, crs: str) -> float:
     """Approximate pixel size (m) of a raster once reprojected to `crs`."""
-    import rasterio
     from rasterio.warp import calculate_default_transform
 
     with _open(path) as src:
@@ -118,7 +119,8 @@ def load_reference(path: str, crs: str, res: float) -> ReferenceImage:
         left, bottom, right, top = transform_bounds(src.crs, crs, *src.bounds)
         cols, rows = int(math.ceil((right - left) / res)), int(math.ceil((top - bottom) / res))
         if cols * rows > 400e6:
-            raise InputError(f"reference raster {path} at {res:.2f} m would be {cols}x{rows} px; use a coarser resolution")
+            raise InputError(f"reference raster {path} at {res:.2f} m would be {cols}x{rows} px; "
+                             "use a coarser resolution")
         transform = rasterio.transform.from_origin(left, top, res, res)
         bands = [1, 2, 3] if src.count >= 3 else [1]
         rgb = np.zeros((len(bands), rows, cols), np.uint8)
@@ -145,7 +147,8 @@ def _src_res(src, crs: str) -> float:
     return float(abs(transform.a))
 
 
-def detect_reference(ref: ReferenceImage, feature: str, monitor: Optional[Monitor] = None) -> Tuple[np.ndarray, np.ndarray]:
+def detect_reference(ref: ReferenceImage, feature: str,
+                     monitor: Optional[Monitor] = None) -> Tuple[np.ndarray, np.ndarray]:
     """World xy (N, 2) and descriptors of the reference keypoints, detected tile by tile (bounded memory)."""
     mon = as_monitor(monitor)
     detector = feature_kind(feature).factory(100000)
@@ -299,17 +302,18 @@ class ReferenceMap:
         return idx[np.isfinite(dist)].astype(int)
 
     def keypoint_fix(self, frame: Features, camera: Camera, centre, radius: float, height: float,
-                     yaw: float) -> Optional[Fix]:
+                     yaw: float, tilt: Optional[Tuple[float, float]] = None) -> Optional[Fix]:
         """Fix from the cached keypoints near the predicted position (paper 003 §3.3)."""
         idx = self.near(centre, radius, self.cfg.max_candidates)
         if len(idx) < self.cfg.min_inliers or frame.descriptors is None or len(frame) < self.cfg.min_inliers:
             return None
-        fi, ri = ratio_match(frame.descriptors, self.descriptors[idx], feature_kind(self.cfg.feature).norm, self.cfg.ratio)
+        norm = feature_kind(self.cfg.feature).norm
+        fi, ri = ratio_match(frame.descriptors, self.descriptors[idx], norm, self.cfg.ratio)
         world = np.stack([self.xy[idx[ri], 0], self.xy[idx[ri], 1], self.z[idx[ri]]], axis=1)
-        return locate(frame.pixels[fi], frame.normalized[fi], world, camera, height, yaw, self.cfg)
+        return locate(frame.pixels[fi], frame.normalized[fi], world, camera, height, yaw, self.cfg, tilt)
 
     def register_crop(self, gray: np.ndarray, camera: Camera, centre, radius: float, height: float,
-                      yaw: float) -> Optional[Fix]:
+                      yaw: float, tilt: Optional[Tuple[float, float]] = None) -> Optional[Fix]:
         """Full SIFT registration of the frame to a reference crop around `centre` (paper 004 calibration)."""
         col, row = self.image.to_pixel(centre[0], centre[1])
         half = int(math.ceil(radius / self.image.res))
@@ -327,7 +331,7 @@ class ReferenceMap:
         wx, wy = self.image.to_world(pts[:, 0], pts[:, 1])
         wz = self.elevation(wx, wy) if self.elevation is not None else np.zeros(len(wx))
         world = np.stack([wx, wy, wz], axis=1)
-        return locate(frame.pixels[fi], frame.normalized[fi], world, camera, height, yaw, self.cfg)
+        return locate(frame.pixels[fi], frame.normalized[fi], world, camera, height, yaw, self.cfg, tilt)
 
 
 def frame_features(gray: np.ndarray, camera: Camera, feature: str, height: float, ref_res: float,
@@ -352,8 +356,13 @@ def ratio_match(query: np.ndarray, train: np.ndarray, norm: int, ratio: float) -
 
 
 def locate(pixels: np.ndarray, normalized: np.ndarray, world: np.ndarray, camera: Camera, height: float,
-           yaw: float, cfg: ReferenceConfig) -> Optional[Fix]:
-    """Camera position from frame-to-reference matches; None unless enough consistent inliers."""
+           yaw: float, cfg: ReferenceConfig, tilt: Optional[Tuple[float, float]] = None) -> Optional[Fix]:
+    """Camera position from frame-to-reference matches; None unless enough consistent inliers.
+
+    `tilt` is the (pitch, roll) offset from nadir the IMU/gimbal reports, when known: eq. 11 then
+    casts the rays with it, and a resection whose attitude disagrees with it (a tilt/translation
+    ambiguity of narrow fields of view) falls back to eq. 11.
+    """
     if len(world) < cfg.min_inliers:
         return None
     origin = world[:, :2].mean(axis=0)
@@ -370,7 +379,7 @@ def locate(pixels: np.ndarray, normalized: np.ndarray, world: np.ndarray, camera
     if not 0.7 < scale < 1.4:
         return None
     if cfg.fix_method == "eq11":
-        return _eq11(normalized[keep], world[keep], height, model)
+        return _eq11(normalized[keep], world[keep], height, model, tilt)
     ok, rvec, tvec = cv2.solvePnP(local[keep].astype(np.float64), pixels[keep].astype(np.float64), camera.K,
                                   camera.dist, flags=cv2.SOLVEPNP_SQPNP if hasattr(cv2, "SOLVEPNP_SQPNP")
                                   else cv2.SOLVEPNP_EPNP)
@@ -385,15 +394,25 @@ def locate(pixels: np.ndarray, normalized: np.ndarray, world: np.ndarray, camera
     if not 0.5 * height < centre[2] - ground_z < 1.5 * height or R.T[2, 2] > -0.8:
         return None
     yaw_fix = math.degrees(math.atan2(up[0], up[1])) % 360.0
+    if tilt is not None:
+        expected = rotation_nadir(yaw_fix, *tilt)[:, 2]
+        if math.degrees(math.acos(min(1.0, float(expected @ R.T[:, 2])))) > cfg.max_tilt_error_deg:
+            return _eq11(normalized[keep], world[keep], height, model, tilt)
     return Fix(float(centre[0] + origin[0]), float(centre[1] + origin[1]), float(centre[2]), yaw_fix,
                int(keep.sum()), "pnp")
 
 
-def _eq11(normalized: np.ndarray, world: np.ndarray, height: float, model: np.ndarray) -> Fix:
-    """Paper 003 eq. 11: position = keypoint - s R(psi) (x - c), averaged (median) over the inliers."""
+def _eq11(normalized: np.ndarray, world: np.ndarray, height: float, model: np.ndarray,
+          tilt: Optional[Tuple[float, float]] = None) -> Fix:
+    """Paper 003 eq. 11: position = keypoint - s R(psi) (x - c), the median over the inliers.
+
+    s R(psi) (x - c) is the keypoint's ground offset from the nadir point: h M(psi) n at nadir, or the
+    ray cast with the reported tilt; h is taken per keypoint from its elevation.
+    """
     rot = math.degrees(math.atan2(model[1, 0], model[0, 0]))
     yaw = (-rot) % 360.0  # ground_axes(yaw) = Rot(-yaw) diag(1, -1)
-    M = ground_axes(yaw)
-    est = world[:, :2] - height * normalized @ M.T
+    altitude = height + float(np.median(world[:, 2]))
+    heights = np.maximum(altitude - world[:, 2], 1.0)[:, None]
+    est = world[:, :2] - heights * ground_offsets(normalized, yaw, 1.0, tilt or (0.0, 0.0))
     med = np.median(est, axis=0)
     return Fix(float(med[0]), float(med[1]), None, yaw, len(world), "eq11")

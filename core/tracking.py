@@ -1,9 +1,9 @@
 """GPS-denied flight tracking: visual odometry + reference-map fixes + Kalman filter, written as GeoPackage.
 
 The stages (core.odometry, core.refmap, core.kalman) are composed here in one visible loop:
-frame features -> motion -> metres through h = a - e -> Kalman velocity update -> (every few frames)
-reference fix -> gated Kalman position update. A dead-reckoning track (VO only) is carried alongside
-for comparison, and the Kalman track is smoothed (RTS) at the end.
+frame features -> motion -> metres through h = a - e -> Kalman prediction -> (every few frames)
+reference fix -> gated Kalman position update (and the altitude offset from the fix's height).
+A dead-reckoning track (VO only) is carried alongside for comparison, and the Kalman track is smoothed (RTS) at the end.
 """
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ import datetime as _dt
 import json
 import logging
 import math
+import os
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -57,7 +58,7 @@ class TrackConfig:
     fix_width: int = 640  # frames are matched to the reference at most this wide
     keypoint_budget: int = 0
     flight_plan: Optional[str] = None
-    cache_dir: Optional[str] = None
+    cache_dir: Optional[str] = None  # keypoint cache; None = beside the reference if writable, else the output
     fix_method: str = "pnp"
     fix_every: int = 1  # keypoint fix attempted every n frames
     register_every: int = 3  # full SIFT registration every k frames when no keypoint fix (paper 004: 3)
@@ -70,7 +71,8 @@ class TrackConfig:
 
     def __post_init__(self) -> None:
         if self.heading_source not in HEADING_SOURCES:
-            raise InputError(f"unknown heading source {self.heading_source!r}; choose one of {', '.join(HEADING_SOURCES)}")
+            raise InputError(f"unknown heading source {self.heading_source!r}; "
+                             f"choose one of {', '.join(HEADING_SOURCES)}")
         if self.fix_method not in FIX_METHODS:
             raise InputError(f"unknown fix method {self.fix_method!r}; choose one of {', '.join(FIX_METHODS)}")
         if (self.start_lat is None) != (self.start_lon is None):
@@ -283,7 +285,7 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
         frame_res = h0 / camera.fx * max(1.0, camera.width / cfg.fix_width)
         res = cfg.reference_gsd_m or max(frame_res, native_resolution(cfg.reference, wkt) / 2.0)
         rcfg = ReferenceConfig(cfg.reference, cfg.reference_feature, res, cfg.keypoint_budget, cfg.flight_plan,
-                               cfg.cache_dir, fix_method=cfg.fix_method)
+                               _cache_dir(cfg), fix_method=cfg.fix_method)
         ref = ReferenceMap.build(rcfg, wkt, res, dem, mon.sub(0.0, 0.1))
     loop = mon.sub(0.1 if ref else 0.0, 0.95)
     started = time.perf_counter()
@@ -291,7 +293,7 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
     kf = ConstantVelocityKalman.start(start, cfg.kalman)
     od = cfg.odometry
     rows: List[_Row] = []
-    vo_pos, vo_yaw, yaw, last_d, vo_last_d = start.copy(), yaw0, yaw0, np.zeros(2), np.zeros(2)
+    vo_pos, vo_yaw, yaw, vo_last_d = start.copy(), yaw0, yaw0, np.zeros(2)
     bias = 0.0  # altitude error estimated from the fixes' heights (barometer offset)
     prev = None
     for i, path in enumerate(photos):
@@ -306,7 +308,8 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
                 vo_yaw_b = xmp_yaw[i] if use_xmp else _wrap(vo_yaw + motion.rotation_deg)
                 h_a = prev[1]
                 tt = (tilt[i - 1], tilt[i])
-                h_b = max(1.0, altitude[i] - bias - ground(kf.position + displacement(motion, yaw, yaw_b, h_a, h_a, *tt)))
+                ahead = kf.position + displacement(motion, yaw, yaw_b, h_a, h_a, *tt)
+                h_b = max(1.0, altitude[i] - bias - ground(ahead))
                 d = displacement(motion, yaw, yaw_b, h_a, h_b, *tt)
                 gsd = h_b / camera.fx
                 kf.predict(d, 0.5 * gsd + 0.03 * float(np.hypot(*d)) + math.sqrt(2.0) * h_b * math.tan(
@@ -314,7 +317,7 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
                 vh_a = prev[2]
                 vh_b = max(1.0, altitude[i] - ground(vo_pos + displacement(motion, vo_yaw, vo_yaw_b, vh_a, vh_a, *tt)))
                 vo_last_d = displacement(motion, vo_yaw, vo_yaw_b, vh_a, vh_b, *tt)
-                yaw, vo_yaw, last_d = yaw_b, vo_yaw_b, d
+                yaw, vo_yaw = yaw_b, vo_yaw_b
             else:
                 log.warning("%s: too few matches with the previous frame; coasting on the last motion", path.name)
                 kf.predict()
@@ -324,10 +327,11 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
         height = max(1.0, altitude[i] - bias - ground(kf.position))
         fix, used = None, False
         if ref is not None:
-            fix = _reference_fix(ref, cfg, i, gray, camera, kf, height, yaw)
+            known = cfg.use_attitude and metas[i].gimbal_pitch is not None
+            fix = _reference_fix(ref, cfg, i, gray, camera, kf, height, yaw, tilt[i] if known else None)
             if fix is not None:
-                sigma = cfg.fix_sigma_m or (2.0 * ref.image.res + (0.03 * height if fix.method == "eq11" else 0.0))
-                used = kf.update_position((fix.x, fix.y), sigma, floor=0.05 * height)
+                sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height, known)
+                used = kf.update_position((fix.x, fix.y), sigma, floor=0.01 * height + 2.0 * ref.image.res)
                 if used and not use_xmp:
                     yaw = fix.yaw
                 if used and fix.z is not None:
@@ -342,6 +346,14 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
     seconds = time.perf_counter() - started
     smooth = kf.smoothed()
     return _write_outputs(cfg, crs, photos, metas, rows, smooth, (prepare_seconds, seconds), ref)
+
+
+def _cache_dir(cfg: TrackConfig) -> str:
+    """Keypoint cache folder: as configured, else beside the reference when writable, else beside the output."""
+    if cfg.cache_dir:
+        return cfg.cache_dir
+    folder = Path(cfg.reference).parent
+    return str(folder if os.access(folder, os.W_OK) else Path(cfg.output).resolve().parent)
 
 
 def _tilt(meta: PhotoMeta) -> tuple:
@@ -360,20 +372,29 @@ def _altitudes(cfg: TrackConfig, metas: Sequence[PhotoMeta], start_ground: float
         return np.array([takeoff + m.relative_alt for m in metas])
     if all(m.gps_alt is not None for m in metas):
         return np.array([m.gps_alt for m in metas])
-    raise InputError(f"{cfg.images_dir}: photos carry no altitude (XMP RelativeAltitude or EXIF GPS); give an altitude CSV")
+    raise InputError(f"{cfg.images_dir}: photos carry no altitude (XMP RelativeAltitude or EXIF GPS); "
+                     "give an altitude CSV")
+
+
+def fix_sigma(fix: Fix, res: float, height: float, attitude_known: bool) -> float:
+    """One-sigma error (m) of a fix: reference pixels, shrinking with the inliers; eq. 11 adds pointing error."""
+    sigma = 2.0 * res * (1.0 + 30.0 / max(fix.inliers, 1))
+    if fix.method == "eq11":
+        sigma += (0.005 if attitude_known else 0.03) * height
+    return sigma
 
 
 def _reference_fix(ref: ReferenceMap, cfg: TrackConfig, i: int, gray: np.ndarray, camera: Camera,
-                   kf: ConstantVelocityKalman, height: float, yaw: float) -> Optional[Fix]:
+                   kf: ConstantVelocityKalman, height: float, yaw: float, tilt) -> Optional[Fix]:
     """Keypoint fix every fix_every frames, else a SIFT crop registration every register_every frames."""
     footprint = 0.5 * height / camera.fx * math.hypot(camera.width, camera.height)
     radius = footprint + 3.0 * kf.sigma + 10.0
     fix = None
     if cfg.fix_every and i % cfg.fix_every == 0:
         feats = frame_features(gray, camera, ref.cfg.feature, height, ref.image.res)
-        fix = ref.keypoint_fix(feats, camera, kf.position, radius, height, yaw)
+        fix = ref.keypoint_fix(feats, camera, kf.position, radius, height, yaw, tilt)
     if fix is None and cfg.register_every and i % cfg.register_every == 0:
-        fix = ref.register_crop(gray, camera, kf.position, radius, height, yaw)
+        fix = ref.register_crop(gray, camera, kf.position, radius, height, yaw, tilt)
     return fix
 
 
@@ -400,7 +421,8 @@ def _write_outputs(cfg: TrackConfig, crs, photos, metas, rows: List[_Row], smoot
     for i, r in enumerate(rows):
         records.append({
             "frame": i + 1, "name": names[i], "lat": float(lat[i]), "lon": float(lon[i]), "x": r.x, "y": r.y,
-            "heading": r.yaw, "sigma_m": r.sigma, "height_m": r.height, "alt_bias_m": r.alt_bias, "vo_inliers": r.vo_inliers,
+            "heading": _wrap(r.yaw), "sigma_m": r.sigma, "height_m": r.height, "alt_bias_m": r.alt_bias,
+            "vo_inliers": r.vo_inliers,
             "fix_used": int(r.fix_used), "fix_method": r.fix.method if r.fix else "",
             "fix_inliers": r.fix.inliers if r.fix else 0,
             "smooth_x": float(smooth[i, 0]), "smooth_y": float(smooth[i, 1]),

@@ -1,0 +1,194 @@
+"""Benchmark of uavmosaic:track_flight against the issue-4 targets; prints the figures.
+
+Cases (simulated with core.simulate over ../shared/data/swellendam with the SRTM DEM):
+  high  fixed-wing, 1000 m above ground, >= 10 km path, >= 300 frames, barometric altitude with a bias
+  low   300 m above ground, 1 km path
+  rate  frames/s of 1280x960 frames, VO only and with reference fixes (procedural scene)
+
+    python bench/track_flight.py --case all [--work /tmp/uavmosaic-bench]
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import logging
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+SHARED = REPO.parent / "shared" / "data" / "swellendam"
+TILE = SHARED / "3420B_2010_328_RGB_LATLNG.tif"
+DEM = SHARED / "srtm_41_19.tif"
+
+
+def _import_package():
+    """Make the repo importable as 'uavmosaic' (as tests/conftest.py does)."""
+    folder = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-"))
+    (folder / "uavmosaic").symlink_to(REPO, target_is_directory=True)
+    sys.path.insert(0, str(folder))
+
+
+def simulate(work: Path, name: str, **kw):
+    """Simulate once; reuse the flight when it already exists."""
+    from uavmosaic.core import simulate as sim
+
+    out = work / name
+    if not (out / "truth" / "poses.json").is_file():
+        t = time.perf_counter()
+        sim.run_simulation(sim.SimulationConfig(**kw), out)
+        print(f"[{name}] simulated in {time.perf_counter() - t:.0f} s")
+    return out, sim.Truth.load(out)
+
+
+def write_baro_csv(flight: Path, truth, bias: float, sigma: float, seed: int = 4) -> Path:
+    """Barometric altitude per frame: true altitude + constant bias + white noise."""
+    rng = np.random.default_rng(seed)
+    path = flight / "baro.csv"
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["frame", "altitude"])
+        for i, f in enumerate(truth.frames):
+            w.writerow([i + 1, f"{f.centre[2] + bias + rng.normal(0, sigma):.2f}"])
+    return path
+
+
+def write_plan(flight: Path, waypoints) -> Path:
+    """The planned path (waypoints around the scene centre) as a line GeoPackage."""
+    import geopandas as gpd
+    from shapely.geometry import LineString
+
+    doc = json.loads((flight / "truth" / "poses.json").read_text())
+    ox, oy = doc["origin"]
+    line = LineString([(ox + x, oy + y) for x, y in waypoints])
+    path = flight / "plan.gpkg"
+    gpd.GeoDataFrame({"name": ["plan"]}, geometry=[line], crs=doc["crs"]).to_file(path, driver="GPKG")
+    return path
+
+
+def reference_feature() -> str:
+    from uavmosaic.core.odometry import available_features
+
+    return "akaze" if "akaze" in available_features() else "sift"
+
+
+def run(label: str, **kw):
+    from uavmosaic.core.tracking import TrackConfig, track_flight
+
+    r = track_flight(TrackConfig(**kw))
+    print(f"[{label}] {r.frames} frames, {r.distance_m:.0f} m flown, {r.fixes} fixes, {r.rate_fps:.1f} frames/s "
+          f"({r.prepare_seconds:.1f} s preparation: inputs, reference keypoints)")
+    return r
+
+
+def table(label: str, result) -> None:
+    """Paper 003 Table 2 rows: accumulated, RMSE, mean, std, mean % of distance; plus max and growth."""
+    heads = " ".join(f"{h:>8s}" for h in ("accum.", "RMSE", "mean", "std", "max", "mean %", "final"))
+    print(f"[{label}] {'track':9s} {heads}")
+    for kind, s in result.stats.items():
+        print(f"[{label}] {kind:9s} {s.accumulated:8.1f} {s.rmse:8.2f} {s.mean:8.2f} {s.std:8.2f} {s.max:8.2f} "
+              f"{s.mean_pct:8.2f} {s.final:8.2f}")
+
+
+def growth(label: str, gpkg: str) -> None:
+    """Mean error per third of the flight (no growth with distance when the last third is not worse)."""
+    import geopandas as gpd
+
+    f = gpd.read_file(gpkg, layer="frames")
+    for col in ("vo_error_m", "error_m"):
+        thirds = [float(np.mean(part)) for part in np.array_split(f[col].to_numpy(float), 3)]
+        print(f"[{label}] {col:11s} mean per third of the path: " + ", ".join(f"{v:.1f}" for v in thirds))
+
+
+def relief(flight: Path, label: str) -> None:
+    """Terrain elevation range under the true path and the true height above ground."""
+    from uavmosaic.core.odometry import DemSampler
+    from uavmosaic.core.simulate import Truth
+
+    truth = Truth.load(flight)
+    xyz = np.array([f.centre for f in truth.frames])
+    ground = DemSampler(str(DEM), truth.crs)(xyz[:, 0], xyz[:, 1])
+    print(f"[{label}] terrain under the path {ground.min():.0f}..{ground.max():.0f} m, height above ground "
+          f"{(xyz[:, 2] - ground).min():.0f}..{(xyz[:, 2] - ground).max():.0f} m, {len(xyz)} frames")
+
+
+def case_high(work: Path) -> None:
+    wps = ((-500.0, -2600.0), (-500.0, 2600.0), (500.0, 2600.0), (500.0, -2600.0))
+    flight, truth = simulate(work, "high", scene_raster=str(TILE), dem_raster=str(DEM), width=480, height=360,
+                             hfov_deg=40.0, altitude=1000.0, waypoints=wps, frame_spacing_m=35.0, buildings=0,
+                             water=False, gcp_targets=0, wobble_m=5.0, tilt_jitter_deg=1.5, seed=11)
+    relief(flight, "high")
+    baro = write_baro_csv(flight, truth, bias=25.0, sigma=3.0)
+    plan = write_plan(flight, wps)
+    common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
+                  altitude_csv=str(baro), dem=str(DEM), truth_file=str(flight / "truth" / "poses.json"))
+    vo = run("high VO only", output=str(work / "high_vo.gpkg"), **common)
+    ref = run("high corrected", output=str(work / "high_ref.gpkg"), reference=str(TILE),
+              reference_feature=reference_feature(), keypoint_budget=5000, flight_plan=str(plan),
+              cache_dir=str(work), **common)
+    image = run("high corrected, heading from image rotation", output=str(work / "high_img.gpkg"),
+                reference=str(TILE), reference_feature=reference_feature(), keypoint_budget=5000,
+                flight_plan=str(plan), cache_dir=str(work), heading_source="image", **common)
+    table("high VO only", vo)
+    table("high corrected", ref)
+    table("high corrected, image heading", image)
+    growth("high", ref.output)
+
+
+def case_low(work: Path) -> None:
+    wps = ((-250.0, -250.0), (250.0, -250.0), (250.0, 250.0))
+    flight, truth = simulate(work, "low", scene_raster=str(TILE), dem_raster=str(DEM), width=640, height=480,
+                             altitude=300.0, waypoints=wps, frame_spacing_m=10.0, buildings=0, water=False,
+                             gcp_targets=0, tilt_jitter_deg=1.0, seed=12)
+    relief(flight, "low")
+    common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
+                  dem=str(DEM), truth_file=str(flight / "truth" / "poses.json"))
+    vo = run("low VO only", output=str(work / "low_vo.gpkg"), **common)
+    ref = run("low corrected", output=str(work / "low_ref.gpkg"), reference=str(TILE),
+              reference_feature=reference_feature(), cache_dir=str(work), **common)
+    table("low VO only", vo)
+    table("low corrected", ref)
+
+
+def case_rate(work: Path) -> None:
+    import cv2
+
+    cv2.setNumThreads(1)  # the target is one core
+    flight, _ = simulate(work, "rate", width=1280, height=960, altitude=100.0, lines=1, frames_per_line=40,
+                         forward_overlap=0.8, buildings=10, water=False, gcp_targets=0, seed=13)
+    common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
+                  truth_file=str(flight / "truth" / "poses.json"))
+    run("rate 1280x960 VO only", output=str(work / "rate_vo.gpkg"), **common)
+    run("rate 1280x960 VO only (2nd run, warm cache)", output=str(work / "rate_vo.gpkg"), **common)
+    ref = run("rate 1280x960 with fixes every frame", output=str(work / "rate_ref.gpkg"),
+        reference=str(flight / "truth" / "orthophoto.tif"), reference_feature=reference_feature(),
+        cache_dir=str(work), **common)
+    ref3 = run("rate 1280x960 with fixes every 3rd frame", output=str(work / "rate_ref3.gpkg"),
+               reference=str(flight / "truth" / "orthophoto.tif"), reference_feature=reference_feature(),
+               cache_dir=str(work), fix_every=3, register_every=0, **common)
+    table("rate fixes every frame", ref)
+    table("rate fixes every 3rd frame", ref3)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--case", choices=("high", "low", "rate", "all"), default="all")
+    parser.add_argument("--work", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-tracking"))
+    parser.add_argument("--verbose", action="store_true")
+    args = parser.parse_args()
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
+    _import_package()
+    work = Path(args.work)
+    work.mkdir(parents=True, exist_ok=True)
+    if args.case in ("high", "low") and not SHARED.is_dir():
+        sys.exit(f"{SHARED} is absent: the high/low cases need the shared swellendam data")
+    for name in (("rate", "low", "high") if args.case == "all" else (args.case,)):
+        {"high": case_high, "low": case_low, "rate": case_rate}[name](work)
+
+
+if __name__ == "__main__":
+    main()
