@@ -20,13 +20,13 @@ OSM_URI = "type=xyz&url=https://tile.openstreetmap.org/{z}/{x}/{y}.png&zmax=19&z
 TOOLBAR_ALGORITHMS = ("build_orthomosaic", "simulate_flight")
 
 
-def tr(text: str) -> str:
-    """Translate a plugin (non-algorithm) string."""
-    return QCoreApplication.translate("UavMosaicPlugin", text)
-
-
 class UavMosaicPlugin:
     """Entry object QGIS creates via classFactory; touches iface only in initGui and unload."""
+
+    @staticmethod
+    def tr(text: str) -> str:
+        """Translate a plugin (non-algorithm) string, context 'UavMosaicPlugin'."""
+        return QCoreApplication.translate("UavMosaicPlugin", text)
 
     def __init__(self, iface) -> None:
         self.iface = iface
@@ -51,10 +51,10 @@ class UavMosaicPlugin:
             action = QAction(alg.icon(), alg.displayName(), window)
             action.triggered.connect(partial(self.open_algorithm, alg.id()))
             self.add_menu_action(action)
-        osm = QAction(tr("Add OpenStreetMap basemap"), window)
+        osm = QAction(self.tr("Add OpenStreetMap basemap"), window)
         osm.triggered.connect(self.add_osm_basemap)
         self.add_menu_action(osm)
-        help_action = QAction(tr("Open UAV Mosaic help"), window)
+        help_action = QAction(self.tr("Open UAV Mosaic help"), window)
         help_action.triggered.connect(self.open_help)
         self.add_menu_action(help_action)
         by_name = {alg.name(): alg for alg in algorithms}
@@ -83,7 +83,7 @@ class UavMosaicPlugin:
     @staticmethod
     def menu_name() -> str:
         """Name of the submenu under Raster."""
-        return tr("&UAV Mosaic")
+        return UavMosaicPlugin.tr("&UAV Mosaic")
 
     def add_menu_action(self, action: QAction) -> None:
         """Add one entry to Raster > UAV Mosaic."""
@@ -108,9 +108,9 @@ class UavMosaicPlugin:
 
     def add_osm_basemap(self) -> None:
         """Add the standard OpenStreetMap XYZ layer at the bottom of the layer tree."""
-        layer = QgsRasterLayer(OSM_URI, tr("OpenStreetMap"), "wms")
+        layer = QgsRasterLayer(OSM_URI, self.tr("OpenStreetMap"), "wms")
         if not layer.isValid():
-            self.iface.messageBar().pushMessage(LOG_TAG, tr("Could not create the OpenStreetMap layer."), Qgis.Warning)
+            self.iface.messageBar().pushMessage(LOG_TAG, self.tr("Could not create the OpenStreetMap layer."), Qgis.Warning)
             return
         project = QgsProject.instance()
         project.addMapLayer(layer, False)
@@ -128,11 +128,11 @@ class UavMosaicPlugin:
         if missing:
             apt, pip = install_commands(missing)
             names = ", ".join(req.module for req in missing)
-            text = tr("Missing Python packages: {}. Debian/Ubuntu: {}. Windows/macOS, in QGIS's Python (OSGeo4W "
-                      "Shell; QGIS.app/Contents/MacOS/bin/python3): {}. Then restart QGIS.").format(names, apt, pip)
+            text = self.tr("Missing Python packages: {}. Debian/Ubuntu: {}. Windows/macOS, in QGIS's Python (OSGeo4W "
+                           "Shell; QGIS.app/Contents/MacOS/bin/python3): {}. Then restart QGIS.").format(names, apt, pip)
         elif self.provider is not None and self.provider.load_errors:
-            text = tr("Some algorithms could not be loaded ({}); see the UAV Mosaic tab of the Log Messages "
-                      "panel.").format(", ".join(self.provider.load_errors))
+            text = self.tr("Some algorithms could not be loaded ({}); see the UAV Mosaic tab of the Log Messages "
+                           "panel.").format(", ".join(self.provider.load_errors))
         else:
             return
         QgsMessageLog.logMessage(text, LOG_TAG, Qgis.Warning)

@@ -27,6 +27,7 @@ from ..core.errors import (
     UavMosaicError,
 )
 from ..core.progress import Monitor
+from .styles import apply_output_styles
 
 T = TypeVar("T")
 
@@ -103,13 +104,15 @@ def core_logs_to(feedback: QgsProcessingFeedback, level: int = logging.INFO) -> 
 class UavAlgorithm(QgsProcessingAlgorithm):
     """Base of every UAV Mosaic algorithm; subclasses set NAME, DISPLAY_NAME, GROUP and HELP.
 
-    HELP maps 'short' to the algorithm summary and each parameter or output key to its help.
+    HELP maps 'short' to the algorithm summary and each parameter or output key to its help;
+    OUTPUT_STYLES maps output keys to QML files of styles/ applied when those outputs are loaded.
     """
 
     NAME: str = ""
     DISPLAY_NAME: str = ""
     GROUP: str = "data"
     HELP: Mapping[str, str] = {}
+    OUTPUT_STYLES: Mapping[str, str] = {}
 
     def tr(self, text: str) -> str:
         """Translate with the concrete class name as context."""
@@ -162,6 +165,12 @@ class UavAlgorithm(QgsProcessingAlgorithm):
                                 for label, text in rows)
                 parts.append(f"<h3>{title}</h3><dl>{items}</dl>")
         return "".join(parts)
+
+    def postProcessAlgorithm(self, context: QgsProcessingContext,  # noqa: N802
+                             feedback: QgsProcessingFeedback) -> Dict[str, Any]:
+        """Attach the OUTPUT_STYLES to the outputs QGIS will load (main thread, after processAlgorithm)."""
+        apply_output_styles(context, self.OUTPUT_STYLES)
+        return {}
 
     @staticmethod
     def monitor(feedback: Optional[QgsProcessingFeedback]) -> Monitor:

@@ -83,6 +83,7 @@ class SimulateFlight(UavAlgorithm):
     DISPLAY_NAME = "Simulate UAV flight"
     GROUP = "data"
     OUTPUT_FOLDER, SCENE, DEM, WATER = "OUTPUT_FOLDER", "SCENE", "DEM", "WATER"
+    OUTPUT_STYLES = {"CHECKPOINTS": "checkpoints.qml"}
     HELP = {
         "short": "Simulates a nadir UAV survey over a synthetic or user-supplied scene and writes "
         "JPEG photos with EXIF GPS and DJI-style XMP, the camera model, the true poses, the true "
