@@ -49,7 +49,7 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     idx = [k for k in range(n_frames) if usable[k]]
     for a, i in enumerate(idx):
         for j in idx[a + 1:a + 1 + neighbours]:
-            if xy is None or radius is None or np.hypot(*(xy[i] - xy[j])) < radius * 1.3:
+            if xy is None or radius is None or np.hypot(*(xy[i] - xy[j])) < radius:
                 pairs.add((i, j))
     if xy is not None and radius is not None and len(idx) > 1:
         tree = cKDTree(xy[idx])

@@ -174,7 +174,7 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
     cache = _FrameCache()
     profile = dict(driver="GTiff", width=grid.cols, height=grid.rows, count=4, dtype="uint8",
                    transform=grid.affine, tiled=True, blockxsize=512, blockysize=512, compress="deflate",
-                   predictor=2, photometric="RGB", BIGTIFF="IF_SAFER")
+                   predictor=2, zlevel=1, photometric="RGB", BIGTIFF="IF_SAFER")
     if crs_wkt:
         profile["crs"] = crs_wkt
     band = max(1, int(feather_px))
@@ -213,19 +213,21 @@ def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache, dst) 
     acc = np.zeros((r1 - r0, cols, 3), np.float32)
     wsum = np.zeros((r1 - r0, cols), np.float32)
     k = 2 * band + 1
-    for idx in np.unique(up[up >= 0]):
+    for idx in np.unique(low[low >= 0]):
         fr = frames[idx]
-        weight = cv2.blur((up == idx).astype(np.float32), (k, k))[top:top + (r1 - r0)]
-        nz = np.argwhere(weight > 1e-3)
-        if not len(nz):
+        _, cols_l = np.nonzero(low == idx)
+        b0, b1 = max(0, cols_l.min() * f - band), min(cols, (cols_l.max() + 1) * f + band)
+        mask = (up[:, b0:b1] == idx).astype(np.float32)
+        weight = cv2.blur(mask, (k, k), borderType=cv2.BORDER_REPLICATE)[top:top + (r1 - r0)]
+        hit = np.nonzero(weight.max(axis=1) > 1e-3)[0]
+        if not len(hit):
             continue
-        a0, b0 = nz.min(0)
-        a1, b1 = nz.max(0) + 1
+        a0, a1 = int(hit[0]), int(hit[-1]) + 1
         mu, mv = _source_maps(camera, np.linalg.inv(fr.to_mosaic), r0 + a0, r0 + a1, b0, b1)
         valid = ((mu >= 0) & (mv >= 0) & (mu <= camera.width - 1) & (mv <= camera.height - 1)).astype(np.float32)
         img = cache.get(fr.path)
         px = cv2.remap(img, mu, mv, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE).astype(np.float32)
-        w = weight[a0:a1, b0:b1] * valid
+        w = weight[a0:a1] * valid
         acc[a0:a1, b0:b1] += px * (w * fr.gain)[..., None]
         wsum[a0:a1, b0:b1] += w
     out = np.zeros((4, r1 - r0, cols), np.uint8)

@@ -170,8 +170,8 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     heights = [f.height for f in frames if f.height]
     if any(f.xy is not None for f in frames) and heights:
         xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
-        foot = np.median(heights) / ucam.fx * max(cam.width, cam.height)
-        radius = 0.8 * foot
+        foot = np.median(heights) / ucam.fx * min(cam.width, cam.height)
+        radius = 0.75 * foot  # centres this close overlap by a quarter or more
         usable_xy = [u and f.xy is not None for u, f in zip(usable, frames)]
     else:
         usable_xy = usable
@@ -378,15 +378,14 @@ def _gains(pairs, feats, W, n) -> np.ndarray:
     import cv2
 
     overlaps = []
+    blurred = {k: cv2.GaussianBlur(feats[k].grey_small, (0, 0), 3) for k in W}
     for p in pairs:
         if p.i not in W or p.j not in W:
             continue
         vals = []
         for k, pts in ((p.i, p.dst), (p.j, p.src)):
-            f = feats[k]
-            q = ((pts + 0.5) * f.scale - 0.5).astype(np.float32)
-            g = cv2.GaussianBlur(f.grey_small, (0, 0), 3)
-            s = cv2.remap(g, q[:, 0].reshape(-1, 1), q[:, 1].reshape(-1, 1), cv2.INTER_LINEAR)
+            q = ((pts + 0.5) * feats[k].scale - 0.5).astype(np.float32)
+            s = cv2.remap(blurred[k], q[:, 0].reshape(-1, 1), q[:, 1].reshape(-1, 1), cv2.INTER_LINEAR)
             vals.append(float(np.mean(s)))
         overlaps.append((p.i, p.j, len(p.src), vals[0], vals[1]))
     return estimate_gains(n, overlaps)
