@@ -39,7 +39,7 @@ BIAS_GAIN = 0.3  # weight of each new fix in the running estimate of the altitud
 
 @dataclass(frozen=True)
 class TrackConfig:
-    """Inputs and options of one tracking run (see docs/tracking.md)."""
+    """Inputs and options of one tracking run (see the README section on track_flight)."""
 
     images_dir: str
     output: str  # GeoPackage receiving the 'frames' and 'track' layers
