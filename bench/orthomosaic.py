@@ -35,7 +35,8 @@ def _child(code: str, *args: str) -> dict:
     out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t
     if out.returncode != 0:
-        return {"error": out.stderr.strip().splitlines()[-1] if out.stderr else "failed", "wall_s": wall}
+        tail = out.stderr.strip().splitlines()[-1] if out.stderr.strip() else f"exit code {out.returncode}"
+        return {"error": tail, "wall_s": wall}
     res = json.loads(out.stdout.strip().splitlines()[-1])
     res["wall_s"] = wall
     return res
@@ -53,9 +54,9 @@ OURS = """
 import json, resource, sys, time
 from uavmosaic.core.orthomosaic import MosaicConfig, build_orthomosaic
 from uavmosaic.core.evaluate import evaluate_mosaic
-flight, out = sys.argv[1], sys.argv[2]
+flight, out, images = sys.argv[1], sys.argv[2], sys.argv[3]
 t = time.perf_counter()
-r = build_orthomosaic(MosaicConfig(images=flight + "/images", output=out, camera_file=flight + "/truth/camera.json"))
+r = build_orthomosaic(MosaicConfig(images=images, output=out, camera_file=flight + "/truth/camera.json"))
 dt = time.perf_counter() - t
 acc = evaluate_mosaic(r.report, flight)
 print(json.dumps({"seconds": dt, "placed": r.placed, "timings": r.timings,
@@ -67,7 +68,7 @@ print(json.dumps({"seconds": dt, "placed": r.placed, "timings": r.timings,
 STITCHER = """
 import json, resource, sys, time, glob
 import cv2
-files = sorted(glob.glob(sys.argv[1] + "/images/*.jpg"))
+files = sorted(glob.glob(sys.argv[1] + "/*.jpg"))
 t = time.perf_counter()
 imgs = [cv2.imread(f) for f in files]
 st = cv2.Stitcher_create(cv2.Stitcher_SCANS)
@@ -92,6 +93,7 @@ def main() -> None:
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench"))
     ap.add_argument("--scale", nargs="*", type=int, help="frame counts for the growth table")
     ap.add_argument("--no-stitcher", action="store_true")
+    ap.add_argument("--frames", type=int, default=42, help="first N frames of the 3x14 flight (both tools)")
     a = ap.parse_args()
     cache = Path(a.cache)
     cache.mkdir(parents=True, exist_ok=True)
@@ -100,14 +102,19 @@ def main() -> None:
         print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'peak MB':>8}")
         for n in a.scale:
             d = flight(cache, 4, max(1, n // 4))
-            r = _child(OURS, str(d), str(d / "bench.tif"))
+            r = _child(OURS, str(d), str(d / "bench.tif"), str(d / "images"))
             if "error" in r:
                 print(f"{n:>7} failed: {r['error']}")
                 continue
             print(f"{r['placed']:>7} {r['seconds']:>8.1f} {r['placed'] / r['seconds']:>9.2f} {r['peak_mb']:>8.0f}")
         return
     d = flight(cache, 3, 14)
-    ours = _child(OURS, str(d), str(d / "bench.tif"))
+    subset = cache / f"subset_{a.frames}"
+    subset.mkdir(exist_ok=True)
+    for p in sorted((d / "images").glob("*.jpg"))[:a.frames]:
+        if not (subset / p.name).exists():
+            (subset / p.name).symlink_to(p)
+    ours = _child(OURS, str(d), str(d / "bench.tif"), str(subset))
     if "error" in ours:
         sys.exit(f"build_orthomosaic failed: {ours['error']}")
     fps = ours["placed"] / ours["seconds"]
@@ -118,7 +125,7 @@ def main() -> None:
           f"(GPS only {ours['gps_only_m']:.2f} m)")
     if a.no_stitcher:
         return
-    st = _child(STITCHER, str(d))
+    st = _child(STITCHER, str(subset))
     if "error" in st:
         print(f"cv2.Stitcher (SCANS): failed: {st['error']}")
         return

@@ -7,7 +7,7 @@ import rasterio
 
 from uavmosaic.core import simulate as sim
 from uavmosaic.core.errors import InputError
-from uavmosaic.core.evaluate import evaluate_mosaic
+from uavmosaic.core.evaluate import evaluate_mosaic, raster_offset
 from uavmosaic.core.orthomosaic import MosaicConfig, build_orthomosaic
 
 FLIGHT = dict(width=480, height=360, lines=3, frames_per_line=14, buildings=15, seed=5, water=False,
@@ -118,13 +118,16 @@ def test_bad_inputs_have_clear_errors(tmp_path, flight):
 def test_brighton_beach_real_photos(shared_data, tmp_path):
     images = shared_data / "brighton_beach" / "images"
     res = build_orthomosaic(MosaicConfig(images=str(images), output=str(tmp_path / "bb.tif"),
-                                         footprints=str(tmp_path / "bb.gpkg"), megapixels=0.4))
+                                         footprints=str(tmp_path / "bb.gpkg"), megapixels=0.4, gsd_m=0.25))
     report = json.loads(open(res.report).read())
     placed = [f["file"] for f in report["frames"] if f["placed"]]
     assert res.crs == "EPSG:32615"
-    assert len(placed) >= 16, [(f["file"], f["reason"]) for f in report["frames"] if not f["placed"]]
+    assert len(placed) == 18, [(f["file"], f["reason"]) for f in report["frames"] if not f["placed"]]
     overruled = {f["file"] for f in report["frames"] if f["yaw_overruled"]}
     assert overruled & {f"DJI_00{n}.JPG" for n in range(24, 30)}
+    offset = raster_offset(res.output, shared_data / "brighton_beach" / "reference" / "webodm_fixture_orthophoto.tif",
+                           window=48)
+    assert offset.windows >= 5 and offset.median_m <= 3.0, offset
 
 
 def test_gcps_alone_georeference_a_flight_without_gps(flight, tmp_path):
