@@ -10,7 +10,6 @@ from typing import List, Optional, Sequence
 import numpy as np
 from pyproj import CRS
 
-from .errors import InputError
 from .geo import from_lonlat, utm_crs
 from .metadata import PhotoMeta, list_photos, read_photo_meta
 
@@ -85,13 +84,3 @@ def load_survey(folder: str | Path, max_tilt_deg: float = 15.0, height: Optional
             log.warning("%s skipped: %s", p.name, reason)
         frames.append(Frame(i, str(p), m, xy, h, reason))
     return Survey(frames, crs, origin)
-
-
-def heading_deg(frame: Frame) -> Optional[float]:
-    y = frame.meta.yaw
-    return None if y is None else float(y) % 360.0
-
-
-def footprint_radius(height: float, fx: float, width: int, h: int) -> float:
-    """Half-diagonal of a nadir footprint in metres."""
-    return 0.5 * math.hypot(width, h) * height / fx

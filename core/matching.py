@@ -59,18 +59,26 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     return sorted(pairs)
 
 
-def _matcher(method: str):
-    """FLANN k-d trees for float descriptors (SIFT), brute-force Hamming for binary ones."""
+def build_index(f: Features, method: str):
+    """A matcher trained once on a frame's descriptors and reused for all its pairs: FLANN k-d
+    trees for float descriptors (SIFT), brute-force Hamming for binary ones."""
     if method in BINARY:
-        return cv2.BFMatcher(cv2.NORM_HAMMING)
-    return cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 48})
+        m = cv2.BFMatcher(cv2.NORM_HAMMING)
+    else:
+        m = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 32})
+    m.add([np.ascontiguousarray(f.descriptors)])
+    m.train()
+    return m
 
 
-def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig) -> Optional[PairMatch]:
-    """Ratio-test matches j -> i, RANSAC, disparity filter; None when the pair is not verified."""
+def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, index=None) -> Optional[PairMatch]:
+    """Ratio-test matches j -> i, RANSAC, disparity filter; None when the pair is not verified.
+
+    `index` is `build_index(fi, ...)` when the caller reuses it over several pairs of frame i."""
     if len(fi.points) < cfg.min_inliers or len(fj.points) < cfg.min_inliers:
         return None
-    knn = _matcher(cfg.method).knnMatch(np.ascontiguousarray(fj.descriptors), np.ascontiguousarray(fi.descriptors), k=2)
+    index = index if index is not None else build_index(fi, cfg.method)
+    knn = index.knnMatch(np.ascontiguousarray(fj.descriptors), k=2)
     good = [m[0] for m in knn if len(m) == 2 and m[0].distance < cfg.ratio * m[1].distance]
     if len(good) < cfg.min_inliers:
         return None

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import logging
 import math
+import threading
 from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Optional, Sequence
 
 import cv2
 import numpy as np
@@ -121,21 +123,23 @@ def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid,
 
 
 class _FrameCache:
-    """Bounded LRU of decoded frames (memory stays flat as the survey grows)."""
+    """Bounded, thread-safe LRU of decoded frames (memory stays flat as the survey grows)."""
 
-    def __init__(self, size: int = 12) -> None:
+    def __init__(self, size: int = 16) -> None:
         self.size = size
         self.items: "OrderedDict[str, np.ndarray]" = OrderedDict()
+        self.lock = threading.Lock()
 
     def get(self, path: str) -> np.ndarray:
-        if path in self.items:
-            self.items.move_to_end(path)
-            return self.items[path]
-        img = read_rgb(path)
-        self.items[path] = img
-        if len(self.items) > self.size:
-            self.items.popitem(last=False)
-        return img
+        with self.lock:
+            if path in self.items:
+                self.items.move_to_end(path)
+                return self.items[path]
+            img = read_rgb(path)
+            self.items[path] = img
+            if len(self.items) > self.size:
+                self.items.popitem(last=False)
+            return img
 
 
 def _source_maps(camera: Camera, inv: np.ndarray, r0: int, r1: int, c0: int, c1: int, step: int = 8):
@@ -164,17 +168,18 @@ def _exact_maps(camera: Camera, inv: np.ndarray, rows: np.ndarray, cols: np.ndar
 
 def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, path: Path, crs_wkt: Optional[str],
               feather_px: int = 24, overviews: bool = True, cog: bool = False,
-              monitor: Optional[Monitor] = None) -> np.ndarray:
+              monitor: Optional[Monitor] = None, workers: int = 2) -> np.ndarray:
     """Blend frames into an RGBA GeoTIFF written strip by strip; returns the low-res seam labels."""
     import rasterio
     from rasterio.enums import ColorInterp, Resampling
+    from rasterio.windows import Window
 
     mon = as_monitor(monitor)
     labels, f = seam_labels(frames, camera, grid)
     cache = _FrameCache()
     profile = dict(driver="GTiff", width=grid.cols, height=grid.rows, count=4, dtype="uint8",
                    transform=grid.affine, tiled=True, blockxsize=512, blockysize=512, compress="deflate",
-                   predictor=2, zlevel=1, photometric="RGB", BIGTIFF="IF_SAFER")
+                   predictor=2, zlevel=1, photometric="RGB", BIGTIFF="IF_SAFER", num_threads=str(max(1, workers)))
     if crs_wkt:
         profile["crs"] = crs_wkt
     band = max(1, int(feather_px))
@@ -182,12 +187,19 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
         with rasterio.open(tmp, "w", **profile) as dst:
             dst.colorinterp = [ColorInterp.red, ColorInterp.green, ColorInterp.blue, ColorInterp.alpha]
             n_strips = int(math.ceil(grid.rows / STRIP))
-            for s in range(n_strips):
+
+            def strip(s):
+                mon.check()
                 r0, r1 = s * STRIP, min(grid.rows, (s + 1) * STRIP)
-                _composite_strip(frames, camera, labels, f, r0, r1, grid.cols, band, cache, dst)
-                mon.step((s + 1) / n_strips * (0.9 if overviews else 1.0))
+                return r0, _composite_strip(frames, camera, labels, f, r0, r1, grid.cols, band, cache)
+
+            # two strips in flight: numpy/OpenCV release the GIL; writes stay in order, in this thread
+            with ThreadPoolExecutor(max(1, workers)) as ex:
+                for s, (r0, out) in enumerate(ex.map(strip, range(n_strips))):
+                    dst.write(out, window=Window(0, r0, grid.cols, out.shape[1]))
+                    mon.step((s + 1) / n_strips * (0.9 if overviews else 1.0))
         if overviews:
-            with rasterio.open(tmp, "r+") as dst:
+            with rasterio.Env(GDAL_NUM_THREADS=str(max(1, workers))), rasterio.open(tmp, "r+") as dst:
                 levels = [2 ** k for k in range(1, 8) if max(grid.cols, grid.rows) / 2 ** k >= 256]
                 if levels:
                     dst.build_overviews(levels, Resampling.average)
@@ -201,9 +213,8 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
     return labels
 
 
-def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache, dst) -> None:
-    from rasterio.windows import Window
-
+def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache) -> np.ndarray:
+    """RGBA (4, rows, cols) of output rows [r0, r1): feathered blend of the owning frames."""
     lr0, lr1 = max(0, (r0 - band) // f), min(labels.shape[0], (r1 + band) // f + 2)
     low = labels[lr0:lr1]
     up = np.repeat(np.repeat(low, f, axis=0), f, axis=1)
@@ -236,4 +247,4 @@ def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache, dst) 
     out[:3] = rgb.transpose(2, 0, 1)
     out[3] = np.where(ok, 255, 0)
     out[:3, ~ok] = 0
-    dst.write(out, window=Window(0, r0, cols, r1 - r0))
+    return out

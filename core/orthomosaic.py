@@ -21,8 +21,8 @@ from .errors import InputError, RegistrationError
 from .features import extract
 from .fileio import atomic_path
 from .frames import Survey, load_survey
-from .matching import MatchConfig, PairMatch, candidate_pairs, match_pair
-from .mosaic import OutputGrid, PlacedFrame, composite, estimate_gains, frame_outline, grid_for
+from .matching import MatchConfig, PairMatch, build_index, candidate_pairs, match_pair
+from .mosaic import OutputGrid, PlacedFrame, composite, estimate_gains, grid_for
 from .progress import Monitor, as_monitor
 
 log = logging.getLogger(__name__)
@@ -170,8 +170,8 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     heights = [f.height for f in frames if f.height]
     if any(f.xy is not None for f in frames) and heights:
         xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
-        foot = np.median(heights) / ucam.fx * min(cam.width, cam.height)
-        radius = 0.75 * foot  # centres this close overlap by a quarter or more
+        foot = np.median(heights) / ucam.fx * 0.5 * (cam.width + cam.height)
+        radius = 0.75 * foot  # centres this close can overlap, whatever the heading
         usable_xy = [u and f.xy is not None for u, f in zip(usable, frames)]
     else:
         usable_xy = usable
@@ -183,15 +183,18 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
     mmon = mon.sub(0.35, 0.6)
     cnt = [0]
+    groups: Dict[int, List[int]] = {}
+    for i, j in pairs_idx:
+        groups.setdefault(i, []).append(j)
 
-    def _match(ij):
-        i, j = ij
-        r = match_pair(i, j, feats[i], feats[j], mcfg)
-        cnt[0] += 1
+    def _match(i):
+        index = build_index(feats[i], cfg.method) if len(feats[i].points) else None
+        out = [match_pair(i, j, feats[i], feats[j], mcfg, index) if index is not None else None for j in groups[i]]
+        cnt[0] += len(groups[i])
         mmon.progress(cnt[0] / max(1, len(pairs_idx)))
-        return r
+        return out
 
-    pairs: List[PairMatch] = [p for p in _pmap(_match, pairs_idx, cfg.workers) if p is not None]
+    pairs: List[PairMatch] = [p for grp in _pmap(_match, sorted(groups), cfg.workers) for p in grp if p is not None]
     mon.check()
     timings["matching"] = time.perf_counter() - t
 
@@ -218,7 +221,8 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     order = sorted(Wg)
     placed = [PlacedFrame(k, frames[k].path, grid.ground_to_pixel @ Wg[k], float(gains[k])) for k in order]
     crs_wkt = survey.crs.to_wkt() if survey.crs is not None else None
-    labels = composite(placed, ucam, grid, out, crs_wkt, cfg.feather_px, cog=cfg.cog, monitor=mon.sub(0.65, 0.95))
+    labels = composite(placed, ucam, grid, out, crs_wkt, cfg.feather_px, cog=cfg.cog, monitor=mon.sub(0.65, 0.95),
+                       workers=cfg.workers)
     timings["compositing"] = time.perf_counter() - t
 
     t = time.perf_counter()
@@ -309,6 +313,8 @@ def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
                 reasons[k] = f"segment {s} has neither GPS positions nor GCPs to place it"
             continue
         chain = placement.incremental(n, sub_pairs, members[0], placement.flip(ucam.cx, ucam.cy))
+        for k in set(members) - set(chain):
+            reasons[k] = "could not be chained to the rest of its segment"
         A = _anchor(chain, priors, frames, ucam)
         if A is None:
             for k in members:

@@ -37,10 +37,8 @@ class Placement:
     """Solved frame -> ground transforms and per-pair / per-prior residuals."""
 
     transforms: Dict[int, np.ndarray]
-    segment: Dict[int, int]
     pair_rms: Dict[tuple, float] = field(default_factory=dict)
     prior_residuals: Dict[int, np.ndarray] = field(default_factory=dict)
-    dropped_pairs: List[tuple] = field(default_factory=list)
 
 
 def flip(cx: float, cy: float) -> np.ndarray:
@@ -75,6 +73,27 @@ def _params(S: np.ndarray) -> np.ndarray:
     return np.array([S[0, 0], S[1, 0], S[0, 2], S[1, 2]])
 
 
+def _pair_samples(pairs: Sequence[PairMatch], col: Dict[int, int], per_pair: int):
+    """Up to `per_pair` inlier matches of every pair among the solved frames (deterministic):
+    points in frame i, points in frame j, their column indices and the pair index."""
+    rng = np.random.default_rng(0)
+    di, dj, ci, cj, pair_of = [], [], [], [], []
+    for idx, p in enumerate(pairs):
+        if p.i not in col or p.j not in col:
+            continue
+        sel = np.arange(len(p.src))
+        if len(sel) > per_pair:
+            sel = np.sort(rng.choice(sel, per_pair, replace=False))
+        di.append(p.dst[sel])
+        dj.append(p.src[sel])
+        ci.append(np.full(len(sel), col[p.i]))
+        cj.append(np.full(len(sel), col[p.j]))
+        pair_of.append(np.full(len(sel), idx))
+    if not di:
+        raise ValueError("no pair constraints among the frames to refine")
+    return tuple(np.concatenate(a) for a in (di, dj, ci, cj, pair_of))
+
+
 def _design(p: np.ndarray):
     """d S(p) / d params for the x and y components, shape (N, k) each."""
     px, py = p[:, 0], p[:, 1]
@@ -106,24 +125,8 @@ def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[in
     nf = len(frames)
     F = flip(cx, cy)
     Finv = np.linalg.inv(F)
-    rng = np.random.default_rng(0)
-    pi_l, pj_l, ci_l, cj_l, pair_of = [], [], [], [], []
-    for idx, p in enumerate(pairs):
-        if p.i not in col or p.j not in col:
-            continue
-        sel = np.arange(len(p.src))
-        if len(sel) > points_per_pair:
-            sel = np.sort(rng.choice(sel, points_per_pair, replace=False))
-        pi_l.append(transforms.apply(F, p.dst[sel]))
-        pj_l.append(transforms.apply(F, p.src[sel]))
-        ci_l.append(np.full(len(sel), col[p.i]))
-        cj_l.append(np.full(len(sel), col[p.j]))
-        pair_of.append(np.full(len(sel), idx))
-    if not pi_l:
-        raise ValueError("no pair constraints among the frames to refine")
-    PI, PJ = np.concatenate(pi_l), np.concatenate(pj_l)
-    CI, CJ = np.concatenate(ci_l), np.concatenate(cj_l)
-    PAIR = np.concatenate(pair_of)
+    DI, DJ, CI, CJ, PAIR = _pair_samples(pairs, col, points_per_pair)
+    PI, PJ = transforms.apply(F, DI), transforms.apply(F, DJ)
     pr = [p for p in priors if p.frame in col]
     PR_C = np.array([col[p.frame] for p in pr], int)
     PR_UV = transforms.apply(F, np.array([p.uv for p in pr], float)) if pr else np.zeros((0, 2))
@@ -190,7 +193,7 @@ def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[in
         pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(rp[sel] ** 2, 1)))) * match_sigma_px
     prior_res = {p.frame: rg[m_] * p.sigma for m_, p in enumerate(pr)}
     out = {f: _to_matrix(q[col[f]]) @ F for f in frames}
-    return Placement(out, {}, pair_rms, prior_res, [])
+    return Placement(out, pair_rms, prior_res)
 
 
 def incremental(n: int, pairs: Sequence[PairMatch], start: int, W0: np.ndarray) -> Dict[int, np.ndarray]:
@@ -201,20 +204,24 @@ def incremental(n: int, pairs: Sequence[PairMatch], start: int, W0: np.ndarray) 
     for p in pairs:
         by_frame.setdefault(p.i, []).append(p)
         by_frame.setdefault(p.j, []).append(p)
-    for k in range(n):
-        if k in placed:
-            continue
-        best = None
-        for p in by_frame.get(k, []):
-            other = p.i if p.j == k else p.j
-            if other in placed and (best is None or p.confidence > best.confidence):
-                best = p
-        if best is None:
-            continue
-        if best.j == k:  # the pair's transform maps frame j (= k) into frame i
-            placed[k] = placed[best.i] @ best.transform
-        else:
-            placed[k] = placed[best.j] @ np.linalg.inv(best.transform)
+    progress = True
+    while progress:  # passes in flight order until no frame can be added (links may point forward)
+        progress = False
+        for k in range(n):
+            if k in placed:
+                continue
+            best = None
+            for p in by_frame.get(k, []):
+                other = p.i if p.j == k else p.j
+                if other in placed and (best is None or p.confidence > best.confidence):
+                    best = p
+            if best is None:
+                continue
+            if best.j == k:  # the pair's transform maps frame j (= k) into frame i
+                placed[k] = placed[best.i] @ best.transform
+            else:
+                placed[k] = placed[best.j] @ np.linalg.inv(best.transform)
+            progress = True
     return placed
 
 
@@ -260,27 +267,12 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
     col = {f: c for c, f in enumerate(frames)}
     nf, k = len(frames), 6
     f_mean = math.sqrt(fx * fy)
-    rng = np.random.default_rng(0)
-    ri, rj, ci, cj, pair_of = [], [], [], [], []
-    for idx, p in enumerate(pairs):
-        if p.i not in col or p.j not in col:
-            continue
-        sel = np.arange(len(p.src))
-        if len(sel) > points_per_pair:
-            sel = np.sort(rng.choice(sel, points_per_pair, replace=False))
-        ri.append(p.dst[sel])
-        rj.append(p.src[sel])
-        ci.append(np.full(len(sel), col[p.i]))
-        cj.append(np.full(len(sel), col[p.j]))
-        pair_of.append(np.full(len(sel), idx))
-    if not ri:
-        raise ValueError("no pair constraints among the frames to refine")
+    DI, DJ, CI, CJ, PAIR = _pair_samples(pairs, col, points_per_pair)
 
     def rays(uv):
         return np.c_[(uv[:, 0] - cx) / fx, (uv[:, 1] - cy) / fy, np.ones(len(uv))]
 
-    RI, RJ = rays(np.concatenate(ri)), rays(np.concatenate(rj))
-    CI, CJ, PAIR = np.concatenate(ci), np.concatenate(cj), np.concatenate(pair_of)
+    RI, RJ = rays(DI), rays(DJ)
     pr = [p for p in priors if p.frame in col]
     PR_C = np.array([col[p.frame] for p in pr], int)
     PR_R = rays(np.array([p.uv for p in pr], float)) if pr else np.zeros((0, 3))
@@ -366,4 +358,4 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
         pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(res[sel] ** 2, 1)))) * match_sigma_px
     prior = prior_res(q)
     out = {f: pose_homography(q[col[f]], fx, fy, cx, cy) for f in frames}
-    return Placement(out, {}, pair_rms, {p.frame: prior[m_] * p.sigma for m_, p in enumerate(pr)}, [])
+    return Placement(out, pair_rms, {p.frame: prior[m_] * p.sigma for m_, p in enumerate(pr)})
