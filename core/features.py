@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Callable, Dict
+from dataclasses import dataclass, replace
+from typing import Callable, Dict, Optional
 
 import cv2
 import numpy as np
@@ -26,18 +26,23 @@ def _akaze(n):
 
 DETECTORS: Dict[str, Callable[[int], object]] = {"sift": _sift, "orb": _orb, "akaze": _akaze}
 BINARY = {"orb", "akaze"}
+THUMB = 0.125
 
 
 @dataclass(frozen=True)
 class Features:
-    """Keypoints in undistorted full-resolution pixels (pixel-centre), their descriptors, and the
-    working-resolution grey image (kept small, used for gain estimation)."""
+    """Keypoints in undistorted full-resolution pixels (pixel-centre), their descriptors, and a
+    smoothed thumbnail (1/8 of the full resolution, for gain estimation)."""
 
     points: np.ndarray
-    descriptors: np.ndarray
-    grey_small: np.ndarray
+    descriptors: Optional[np.ndarray]
+    thumbnail: np.ndarray
     scale: float
     sharpness: float
+
+    def without_descriptors(self) -> "Features":
+        """The same features once matching is done (descriptors dominate memory)."""
+        return replace(self, descriptors=None)
 
 
 def detector(method: str, max_keypoints: int):
@@ -69,14 +74,15 @@ def extract(path: str, camera: Camera, method: str = "sift", megapixels: float =
     s = working_scale(img.shape[1], img.shape[0], megapixels)
     small = cv2.resize(img, None, fx=s, fy=s, interpolation=cv2.INTER_AREA) if s < 1 else img
     sharpness = float(cv2.Laplacian(small, cv2.CV_32F).var())
+    thumb = cv2.GaussianBlur(cv2.resize(img, None, fx=THUMB, fy=THUMB, interpolation=cv2.INTER_AREA), (0, 0), 1.5)
     det = detector(method, max_keypoints)
     kps, desc = det.detectAndCompute(small, None)
     if desc is None or not kps:
-        return Features(np.zeros((0, 2)), np.zeros((0, 32), np.uint8), small, s, sharpness)
+        return Features(np.zeros((0, 2)), np.zeros((0, 32), np.uint8), thumb, s, sharpness)
     if len(kps) > max_keypoints:
         order = np.argsort([-k.response for k in kps])[:max_keypoints]
         kps = [kps[i] for i in order]
         desc = desc[order]
     pts = np.array([k.pt for k in kps], np.float64)
     full = (pts + 0.5) / s - 0.5
-    return Features(camera.undistort_pixels(full), desc, small, s, sharpness)
+    return Features(camera.undistort_pixels(full), desc, thumb, s, sharpness)

@@ -18,7 +18,7 @@ from pyproj import CRS
 from . import placement, transforms
 from .camera import Camera
 from .errors import InputError, RegistrationError
-from .features import extract
+from .features import THUMB, extract
 from .fileio import atomic_path
 from .frames import Survey, load_survey
 from .matching import MatchConfig, PairMatch, build_index, candidate_pairs, match_pair
@@ -195,6 +195,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
         return out
 
     pairs: List[PairMatch] = [p for grp in _pmap(_match, sorted(groups), cfg.workers) for p in grp if p is not None]
+    feats = [f.without_descriptors() if f is not None else None for f in feats]
     mon.check()
     timings["matching"] = time.perf_counter() - t
 
@@ -384,14 +385,13 @@ def _gains(pairs, feats, W, n) -> np.ndarray:
     import cv2
 
     overlaps = []
-    blurred = {k: cv2.GaussianBlur(feats[k].grey_small, (0, 0), 3) for k in W}
     for p in pairs:
         if p.i not in W or p.j not in W:
             continue
         vals = []
         for k, pts in ((p.i, p.dst), (p.j, p.src)):
-            q = ((pts + 0.5) * feats[k].scale - 0.5).astype(np.float32)
-            s = cv2.remap(blurred[k], q[:, 0].reshape(-1, 1), q[:, 1].reshape(-1, 1), cv2.INTER_LINEAR)
+            q = ((pts + 0.5) * THUMB - 0.5).astype(np.float32)
+            s = cv2.remap(feats[k].thumbnail, q[:, 0].reshape(-1, 1), q[:, 1].reshape(-1, 1), cv2.INTER_LINEAR)
             vals.append(float(np.mean(s)))
         overlaps.append((p.i, p.j, len(p.src), vals[0], vals[1]))
     return estimate_gains(n, overlaps)
