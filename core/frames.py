@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import List, Optional, Sequence
@@ -45,7 +44,8 @@ class Survey:
     origin: np.ndarray
 
     @property
-    def has_gps(self) -> bool:
+    def georeferenced(self) -> bool:
+        """True when positions (GPS or GCPs) put the survey in a projected CRS."""
         return self.crs is not None
 
 

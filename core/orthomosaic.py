@@ -8,7 +8,7 @@ import logging
 import math
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Dict, List, Optional
 
@@ -127,8 +127,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
         raise InputError(f"output CRS {cfg.crs} is not projected (metres needed)")
     survey = load_survey(cfg.images, cfg.max_tilt_deg, cfg.height_m, user_crs)
     if not cfg.use_gps:
-        survey = Survey([f.__class__(f.index, f.path, f.meta, None, f.height, f.skip_reason)
-                         for f in survey.frames], None, np.zeros(2))
+        survey = Survey([replace(f, xy=None) for f in survey.frames], None, np.zeros(2))
     gcps = None
     if cfg.gcp_file:
         survey, gcps = _gcp_observations(cfg.gcp_file, survey)
@@ -289,7 +288,7 @@ def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
     ucam = cam.without_distortion()
     W: Dict[int, np.ndarray] = {}
     segments = sorted((s for s in sizes if sizes[s] > 1), key=lambda s: -sizes[s])
-    if not survey.has_gps:
+    if not survey.georeferenced:
         if not segments:
             return W, seg
         for s in segments[1:]:
@@ -302,14 +301,14 @@ def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
         priors = []
         for k in members:
             f = frames[k]
-            if survey.has_gps and f.xy is not None:
+            if f.xy is not None:
                 sig = max(f.meta.rtk_std_lat or 0, f.meta.rtk_std_lon or 0) or cfg.gps_sigma_m
                 priors.append(placement.Prior(k, (ucam.cx, ucam.cy), tuple(f.xy), sig))
         for k, uv, xy, name in gcps or []:
             if k in members:
                 und = cam.undistort_pixels(np.array([uv]))[0]
                 priors.append(placement.Prior(k, tuple(und), xy, cfg.gcp_sigma_m, f"gcp {name}"))
-        if survey.has_gps and not priors:
+        if survey.georeferenced and not priors:
             for k in members:
                 reasons[k] = f"segment {s} has neither GPS positions nor GCPs to place it"
             continue
