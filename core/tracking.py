@@ -3,6 +3,7 @@
 The stages (core.odometry, core.refmap, core.kalman) are composed here in one visible loop:
 frame features -> motion -> metres through h = a - e -> Kalman prediction -> (every few frames)
 reference fix -> gated Kalman position update (and the altitude offset from the fix's height).
+Where the local-feature fixes find nothing, building shapes matched to an outline layer can give the fix (use_shapes).
 A dead-reckoning track (VO only) is carried alongside for comparison, and the Kalman track is smoothed (RTS) at the end.
 """
 from __future__ import annotations
@@ -22,14 +23,15 @@ import cv2
 import numpy as np
 
 from .camera import Camera
-from .errors import FileFormatError, InputError
+from .errors import FileFormatError, InputError, RegistrationError
 from .fileio import atomic_path
 from .geo import crs_string, from_lonlat, to_lonlat, utm_crs
 from .kalman import ConstantVelocityKalman, KalmanConfig
 from .metadata import PhotoMeta, list_photos, read_photo_meta
 from .odometry import DemSampler, OdometryConfig, detect, displacement, estimate_motion
 from .progress import Monitor, as_monitor
-from .refmap import FIX_METHODS, Fix, ReferenceConfig, ReferenceMap, frame_features, native_resolution
+from .refmap import (FIX_METHODS, Fix, ReferenceConfig, ReferenceImage, ReferenceMap, frame_features,
+                     native_resolution, vector_source)
 
 log = logging.getLogger(__name__)
 
@@ -66,6 +68,8 @@ class TrackConfig:
     use_attitude: bool = True  # correct VO for the XMP gimbal pitch/roll offsets from nadir
     attitude_sigma_deg: float = 0.2  # pointing error left after that, for the VO noise model
     truth_file: Optional[str] = None  # simulator poses.json or CSV name,lat,lon
+    outlines: Optional[str] = None  # building outlines (vector layer, any CRS) for the shape-matching fallback
+    use_shapes: bool = False  # shape-match the frame to the outlines when the local-feature fixes find nothing
     odometry: OdometryConfig = field(default_factory=OdometryConfig)
     kalman: KalmanConfig = field(default_factory=KalmanConfig)
 
@@ -79,6 +83,10 @@ class TrackConfig:
             raise InputError("give both start latitude and longitude, or neither")
         if self.fix_every < 0 or self.register_every < 0:
             raise InputError("fix_every and register_every must be >= 0 (0 = never)")
+        if self.use_shapes and not self.outlines:
+            raise InputError("shape matching (use_shapes) needs a building outline layer (outlines)")
+        if self.use_shapes and not self.reference:
+            raise InputError("shape matching (use_shapes) needs the reference raster that defines the map grid")
         if not str(self.output).lower().endswith(".gpkg"):
             raise InputError(f"output {self.output} must be a GeoPackage (.gpkg)")
 
@@ -287,6 +295,7 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
         rcfg = ReferenceConfig(cfg.reference, cfg.reference_feature, res, cfg.keypoint_budget, cfg.flight_plan,
                                _cache_dir(cfg), fix_method=cfg.fix_method)
         ref = ReferenceMap.build(rcfg, wkt, res, dem, mon.sub(0.0, 0.1))
+    outline_mask = _outline_mask(cfg.outlines, ref.image, wkt) if ref is not None and cfg.use_shapes else None
     loop = mon.sub(0.1 if ref else 0.0, 0.95)
     started = time.perf_counter()
     prepare_seconds = started - prepared
@@ -329,6 +338,9 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
         if ref is not None:
             known = cfg.use_attitude and metas[i].gimbal_pitch is not None
             fix = _reference_fix(ref, cfg, i, gray, camera, kf, height, yaw, tilt[i] if known else None)
+            if fix is None and outline_mask is not None:
+                fix = shape_fix(outline_mask, ref.image, path, camera, kf.position,
+                                _search_radius(camera, height, kf.sigma), height, yaw, 3.0 * kf.sigma + 10.0)
             if fix is not None:
                 sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height, known)
                 used = kf.update_position((fix.x, fix.y), sigma, floor=0.01 * height + 2.0 * ref.image.res)
@@ -387,8 +399,7 @@ def fix_sigma(fix: Fix, res: float, height: float, attitude_known: bool) -> floa
 def _reference_fix(ref: ReferenceMap, cfg: TrackConfig, i: int, gray: np.ndarray, camera: Camera,
                    kf: ConstantVelocityKalman, height: float, yaw: float, tilt) -> Optional[Fix]:
     """Keypoint fix every fix_every frames, else a SIFT crop registration every register_every frames."""
-    footprint = 0.5 * height / camera.fx * math.hypot(camera.width, camera.height)
-    radius = footprint + 3.0 * kf.sigma + 10.0
+    radius = _search_radius(camera, height, kf.sigma)
     fix = None
     if cfg.fix_every and i % cfg.fix_every == 0:
         feats = frame_features(gray, camera, ref.cfg.feature, height, ref.image.res)
@@ -396,6 +407,63 @@ def _reference_fix(ref: ReferenceMap, cfg: TrackConfig, i: int, gray: np.ndarray
     if fix is None and cfg.register_every and i % cfg.register_every == 0:
         fix = ref.register_crop(gray, camera, kf.position, radius, height, yaw, tilt)
     return fix
+
+
+def _search_radius(camera: Camera, height: float, sigma: float) -> float:
+    """Ground radius (m) around the predicted position that holds the frame footprint and 3 sigma."""
+    return 0.5 * height / camera.fx * math.hypot(camera.width, camera.height) + 3.0 * sigma + 10.0
+
+
+def _outline_mask(outlines: str, grid: ReferenceImage, crs: str) -> np.ndarray:
+    """Building class mask of the outline layer on the reference grid (the shape-matching reference)."""
+    from rasterio.transform import from_origin
+
+    from .segmentation import rasterize_outlines
+
+    path, layer = vector_source(outlines)
+    mask = rasterize_outlines(path, from_origin(grid.x0, grid.y0, grid.res, grid.res), grid.gray.shape, crs,
+                              layer=layer)
+    if not mask.any():
+        log.warning("outline layer %s has no building inside the reference map", outlines)
+    return mask
+
+
+def shape_fix(mask: np.ndarray, grid: ReferenceImage, photo: Path, camera: Camera, centre, radius: float,
+              height: float, yaw: float, max_offset_m: float) -> Optional[Fix]:
+    """Fix from the building shapes of the colour frame matched to the outline mask near `centre`.
+
+    The camera position is the principal point carried through the frame -> map transform (a nadir
+    view); the heading is the direction of the image's up axis on the map. None when matching fails.
+    """
+    from rasterio.transform import from_origin
+
+    from .shapes import RANSAC_M, ShapeConfig, nadir_prior, register_by_shapes
+
+    res = grid.res
+    col, row = grid.to_pixel(centre[0], centre[1])
+    half = int(math.ceil(radius / res))
+    r0, c0 = max(0, int(row) - half), max(0, int(col) - half)
+    crop = mask[r0:max(0, int(row) + half + 1), c0:max(0, int(col) + half + 1)]
+    if crop.size == 0 or not crop.any():
+        return None
+    bgr = cv2.imread(str(photo), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise FileFormatError(f"{photo}: not a readable image")
+    affine = from_origin(grid.x0 + c0 * res, grid.y0 - r0 * res, res, res)
+    prior = nadir_prior(camera, float(centre[0]), float(centre[1]), height, yaw, affine)
+    shape_cfg = ShapeConfig(max_offset_px=max_offset_m / res, min_area_px=7.5 / res ** 2,
+                            ransac_px=max(4.0, RANSAC_M / res))
+    try:
+        match = register_by_shapes(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), crop, prior, height / camera.fx, res,
+                                   shape_cfg)
+    except RegistrationError as exc:
+        log.debug("%s: no shape fix (%s)", photo.name, exc)
+        return None
+    (u0, v0), (u1, v1) = match.apply(np.array([[camera.cx, camera.cy], [camera.cx, camera.cy - 50.0]]))
+    x, y = grid.to_world(u0 + c0, v0 + r0)
+    heading = math.degrees(math.atan2(u1 - u0, -(v1 - v0)))
+    inliers = sum(p.inlier for p in match.matches)
+    return Fix(float(x), float(y), None, _wrap(heading), int(inliers), "shapes")
 
 
 # outputs -------------------------------------------------------------------------------------

@@ -2077,12 +2077,12 @@
             <translation>Statistiques</translation>
         </message>
         <message>
-            <location filename="../processing/algorithms/track_flight.py" line="169" />
+            <location filename="../processing/algorithms/track_flight.py" line="176" />
             <source>The flight plan must be a vector file, not a {} layer</source>
             <translation>Le plan de vol doit être un fichier vecteur, pas une couche {}</translation>
         </message>
         <message>
-            <location filename="../processing/algorithms/track_flight.py" line="214" />
+            <location filename="../processing/algorithms/track_flight.py" line="233" />
             <source>Track</source>
             <translation>Trajectoire</translation>
         </message>
@@ -2361,6 +2361,27 @@
         <message>
             <source>Folder caching the reference keypoints (default: beside the reference raster when writable, else beside the output).</source>
             <translation>Dossier de cache des points caractéristiques de la référence (par défaut : à côté du raster de référence s'il est accessible en écriture, sinon à côté de la sortie).</translation>
+        </message>
+        <message>
+            <location filename="../processing/algorithms/track_flight.py" line="202" />
+            <source>The building outlines must be a vector file, not a {} layer</source>
+            <translation>Les contours des bâtiments doivent être un fichier vecteur, pas une couche {}</translation>
+        </message>
+        <message>
+            <source>Building outlines</source>
+            <translation>Contours des bâtiments</translation>
+        </message>
+        <message>
+            <source>Building outlines (polygon layer, any CRS, e.g. an OpenStreetMap export) used by the shape-matching fallback.</source>
+            <translation>Contours des bâtiments (couche de polygones, tout SCR, par ex. un export OpenStreetMap) utilisés par le recalage de secours par appariement de formes.</translation>
+        </message>
+        <message>
+            <source>Shape-matching fallback fix</source>
+            <translation>Recalage de secours par appariement de formes</translation>
+        </message>
+        <message>
+            <source>When neither the keypoint fix nor the crop registration finds the frame on the reference (low-texture or outdated imagery), match the building shapes segmented in the frame to the outlines (fix method 'shapes'). Needs the reference map and the outlines.</source>
+            <translation>Quand ni le recalage par points clés ni le recalage sur un extrait ne retrouvent l'image sur la référence (imagerie peu texturée ou ancienne), apparie les formes des bâtiments segmentées dans l'image aux contours (méthode de recalage « shapes »). Nécessite la carte de référence et les contours.</translation>
         </message>
     </context>
     <context>

@@ -11,6 +11,7 @@ from qgis.core import (
     QgsProcessingOutputFile,
     QgsProcessingOutputNumber,
     QgsProcessingOutputVectorLayer,
+    QgsProcessingParameterBoolean,
     QgsProcessingParameterDefinition,
     QgsProcessingParameterEnum,
     QgsProcessingParameterFile,
@@ -55,6 +56,7 @@ class TrackFlight(UavAlgorithm):
     FIX_EVERY, REGISTER_EVERY, VO_FEATURE = "FIX_EVERY", "REGISTER_EVERY", "VO_FEATURE"
     MAX_DISTANCE, BEST_K, MOTION_MODEL, WORKING_WIDTH = "MAX_DISTANCE", "BEST_K", "MOTION_MODEL", "WORKING_WIDTH"
     TRUTH, CACHE_FOLDER = "TRUTH", "CACHE_FOLDER"
+    OUTLINES, USE_SHAPES = "OUTLINES", "USE_SHAPES"
     HELP = {
         "short": "Estimates the flight path of a sequence of nadir photos without using their GPS: ORB visual "
         "odometry scaled by the height above ground (altitude minus DEM elevation, pinhole model), drift "
@@ -87,6 +89,11 @@ class TrackFlight(UavAlgorithm):
         "FIX_EVERY": "Try a reference keypoint fix every n frames (0 = never).",
         "REGISTER_EVERY": "Full SIFT registration to a reference crop every k frames when no keypoint fix was "
         "found (0 = never).",
+        "OUTLINES": "Building outlines (polygon layer, any CRS, e.g. an OpenStreetMap export) used by the "
+        "shape-matching fallback.",
+        "USE_SHAPES": "When neither the keypoint fix nor the crop registration finds the frame on the reference "
+        "(low-texture or outdated imagery), match the building shapes segmented in the frame to the outlines "
+        "(fix method 'shapes'). Needs the reference map and the outlines.",
         "VO_FEATURE": "Feature type of the frame-to-frame odometry.",
         "MAX_DISTANCE": "Descriptor distance threshold of odometry matches (Hamming for ORB/AKAZE; 0 = default "
         "of the type).",
@@ -133,6 +140,9 @@ class TrackFlight(UavAlgorithm):
         add(enum(self.FIX_METHOD, tr("Fix method"), list(FIX_METHODS), defaultValue=0))
         add(self._number(self.FIX_EVERY, "Keypoint fix every n frames", 1, 0, 100000, integer=True))
         add(self._number(self.REGISTER_EVERY, "Full registration every k frames", 3, 0, 100000, integer=True))
+        add(QgsProcessingParameterVectorLayer(self.OUTLINES, tr("Building outlines"),
+                                              [QgsProcessing.TypeVectorPolygon], optional=True))
+        add(QgsProcessingParameterBoolean(self.USE_SHAPES, tr("Shape-matching fallback fix"), defaultValue=False))
         add(advanced(enum(self.VO_FEATURE, tr("Odometry features"), list(FEATURE_NAMES), defaultValue=0)))
         add(advanced(self._number(self.MAX_DISTANCE, "Match distance threshold", 0.0, 0.0, 10000.0)))
         add(advanced(self._number(self.BEST_K, "Best matches kept", DEFAULTS.best_k, 3, 100000, integer=True)))
@@ -163,11 +173,16 @@ class TrackFlight(UavAlgorithm):
         return self.parameterAsFile(parameters, key, context) or None
 
     def _plan(self, parameters: Dict[str, Any], context: QgsProcessingContext) -> Optional[str]:
-        layer = self.parameterAsVectorLayer(parameters, self.FLIGHT_PLAN, context)
+        message = self.tr("The flight plan must be a vector file, not a {} layer")
+        return self._vector_file(parameters, self.FLIGHT_PLAN, context, message)
+
+    def _vector_file(self, parameters: Dict[str, Any], key: str, context: QgsProcessingContext,
+                     message: str) -> Optional[str]:
+        """OGR source of a vector layer parameter (file path with '|layername=' when needed)."""
+        layer = self.parameterAsVectorLayer(parameters, key, context)
         if layer is None:
             return None
         if layer.providerType() != "ogr":
-            message = self.tr("The flight plan must be a vector file, not a {} layer")
             raise QgsProcessingException(message.format(layer.providerType()))
         return layer.source()
 
@@ -203,6 +218,9 @@ class TrackFlight(UavAlgorithm):
             fix_every=self.parameterAsInt(parameters, self.FIX_EVERY, context),
             register_every=self.parameterAsInt(parameters, self.REGISTER_EVERY, context),
             truth_file=self._file(parameters, self.TRUTH, context),
+            outlines=self._vector_file(parameters, self.OUTLINES, context,
+                                       self.tr("The building outlines must be a vector file, not a {} layer")),
+            use_shapes=self.parameterAsBoolean(parameters, self.USE_SHAPES, context),
             odometry=odometry)
 
     def processAlgorithm(self, parameters: Dict[str, Any], context: QgsProcessingContext,  # noqa: N802
