@@ -4,7 +4,9 @@ Paper 004's calibration step: the reference is cropped to the expected area plus
 images are brought to a common working resolution (multi-scale trials when the image's ground
 sampling distance is unknown), features (SIFT, AKAZE or ORB) are matched with the ratio test and
 filtered by a RANSAC homography. Inlier matches, spread over the image, become GCPs: pixel in
-the image, map position from the reference.
+the image, map position from the reference. Where local features fail (low texture, outdated
+imagery), `use_shapes` matches the image's building shapes to an outline layer rasterised on the
+reference grid (core.shapes) and makes one GCP per matched building (names 'shape01'...).
 """
 from __future__ import annotations
 
@@ -51,6 +53,16 @@ class AutoGcpConfig:
     image_gsd: float = 0.0
     work_max_side: int = 1600
     reference_upsample: float = 2.0
+    outlines: Optional[str] = None  # building outlines (vector source, any CRS) for the shape fallback
+    use_shapes: bool = False  # shape-match to the outlines when feature matching fails
+    expected_corners: Optional[Tuple[Tuple[float, float], ...]] = None  # TL, TR, BR, BL on the map (prior)
+    shape_max_offset_m: float = 25.0  # how far the prior may place a building from its outline
+
+    def __post_init__(self) -> None:
+        if self.use_shapes and not self.outlines:
+            raise InputError("shape matching (use_shapes) needs a building outline layer (outlines)")
+        if self.expected_corners is not None and len(self.expected_corners) != 4:
+            raise InputError(f"expected_corners must hold 4 corners, got {len(self.expected_corners)}")
 
 
 @dataclass(frozen=True)
@@ -62,6 +74,7 @@ class AutoGcpResult:
     scale: float
     homography: np.ndarray
     rmse_px: float
+    method: str = "features"
 
 
 def make_detector(name: str):
@@ -212,8 +225,12 @@ def auto_gcps(config: AutoGcpConfig, monitor: Optional[Monitor] = None) -> AutoG
             break  # past the best scale of the pyramid
     if best is None or len(best[1][1]) < config.min_inliers:
         got = 0 if best is None else len(best[1][1])
-        raise RegistrationError(f"{config.image}: only {got} consistent matches with {config.reference} "
-                                f"(at least {config.min_inliers} needed); enlarge the search area or try another detector")
+        message = (f"{config.image}: only {got} consistent matches with {config.reference} "
+                   f"(at least {config.min_inliers} needed); enlarge the search area or try another detector")
+        if not config.use_shapes:
+            raise RegistrationError(message + " (or use the shape-matching fallback with building outlines)")
+        log.info("feature matching failed (%d consistent matches); trying the shape-matching fallback", got)
+        return _shape_gcps(config, data, transform, crs, ref_data, ref_t, ref_crs, gsd, message, mon)
     s, (H, a, b, n_matches) = best
     sx, sy = _resize(img_g, s).shape[1] / img_g.shape[1], _resize(img_g, s).shape[0] / img_g.shape[0]
     fx, fy = ref_w.shape[1] / ref_g.shape[1], ref_w.shape[0] / ref_g.shape[0]
@@ -232,6 +249,93 @@ def auto_gcps(config: AutoGcpConfig, monitor: Optional[Monitor] = None) -> AutoG
     log.info("%d matches, %d RANSAC inliers (reprojection RMSE %.2f working px) at image scale %.3g; "
              "%d GCPs written", n_matches, len(a), rmse, s, len(obs))
     return AutoGcpResult(str(config.output), gcps, n_matches, len(a), s, H, rmse)
+
+
+def _shape_prior(config: AutoGcpConfig, shape: Tuple[int, int], transform, crs, ref_t, ref_crs,
+                 gsd: float, window_shape: Tuple[int, int]) -> np.ndarray:
+    """Image pixels -> reference window pixels (3x3, pixel centres): from the expected corners,
+    the image's own georeference, or north-up at the expected area's centre with the image GSD."""
+    import cv2
+
+    h, w = shape
+    corners = np.float64([[-0.5, -0.5], [w - 0.5, -0.5], [w - 0.5, h - 0.5], [-0.5, h - 0.5]])
+    if config.expected_corners is not None:
+        world = np.float64(config.expected_corners)
+    elif transform is not None:
+        from rasterio.warp import transform as warp_points
+
+        xs, ys = [], []
+        for u, v in corners + 0.5:
+            xs.append(transform.c + u * transform.a + v * transform.b)
+            ys.append(transform.f + u * transform.d + v * transform.e)
+        world = np.c_[warp_points(crs, ref_crs, xs, ys)]
+    else:
+        if not gsd:
+            raise RegistrationError(f"{config.image}: the shape-matching fallback needs the image pixel size "
+                                    "(image_gsd), its georeference or its expected corners")
+        if config.expected_bounds is not None:
+            x0, y0, x1, y1 = config.expected_bounds
+            cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        else:
+            c, r = window_shape[1] / 2, window_shape[0] / 2
+            cx, cy = ref_t.c + c * ref_t.a + r * ref_t.b, ref_t.f + c * ref_t.d + r * ref_t.e
+        world = np.c_[cx + (corners[:, 0] - (w - 1) / 2) * gsd, cy - (corners[:, 1] - (h - 1) / 2) * gsd]
+    det = ref_t.a * ref_t.e - ref_t.b * ref_t.d
+    dx, dy = world[:, 0] - ref_t.c, world[:, 1] - ref_t.f
+    dst = np.c_[(ref_t.e * dx - ref_t.b * dy) / det, (ref_t.a * dy - ref_t.d * dx) / det] - 0.5
+    return cv2.getPerspectiveTransform(corners.astype(np.float32), dst.astype(np.float32)).astype(float)
+
+
+def _shape_gcps(config: AutoGcpConfig, data, transform, crs, ref_data, ref_t, ref_crs, gsd: float,
+                feature_message: str, mon) -> AutoGcpResult:
+    """GCPs from building shapes of the image matched to the outlines on the reference window."""
+    from .refmap import vector_source
+    from .segmentation import SegmentationConfig, rasterize_outlines, segment_rgb
+    from .shapes import RANSAC_M, ShapeConfig, register_by_shapes
+
+    ref_res = abs(ref_t.a)
+    if ref_crs.is_geographic:
+        raise RegistrationError(f"the shape-matching fallback needs a projected reference CRS; "
+                                f"{config.reference} is geographic")
+    path, layer = vector_source(config.outlines)
+    ref_mask = rasterize_outlines(path, ref_t, ref_data.shape[1:], ref_crs.to_wkt(), layer=layer)
+    if not ref_mask.any():
+        raise RegistrationError(f"{feature_message}; the outline layer {config.outlines} has no building "
+                                "in the search area")
+    h, w = data.shape[1:]
+    prior_full = _shape_prior(config, (h, w), transform, crs, ref_t, ref_crs, gsd, ref_mask.shape)
+    img_gsd = gsd or float(np.sqrt(abs(np.linalg.det(prior_full[:2, :2])))) * ref_res
+    f = min(1.0, config.work_max_side / max(h, w), max(img_gsd / ref_res, 1e-3) * 2.0)
+    rgb = np.ascontiguousarray(np.moveaxis(data[:3] if data.shape[0] >= 3 else np.repeat(data[:1], 3, 0), 0, -1))
+    rgb = _resize(np.clip(rgb, 0, 255).astype(np.uint8), f)
+    sx, sy = rgb.shape[1] / w, rgb.shape[0] / h
+    to_full = np.array([[1 / sx, 0, 0.5 / sx - 0.5], [0, 1 / sy, 0.5 / sy - 0.5], [0, 0, 1]])
+    mask = segment_rgb(rgb, SegmentationConfig(gsd=img_gsd / sx))
+    mon.step(0.95)
+    shape_cfg = ShapeConfig(max_offset_px=config.shape_max_offset_m / ref_res, min_area_px=7.5 / ref_res ** 2,
+                            ransac_px=max(4.0, RANSAC_M / ref_res))
+    try:
+        match = register_by_shapes(mask, ref_mask, prior_full @ to_full, img_gsd / sx, ref_res, shape_cfg)
+    except RegistrationError as exc:
+        raise RegistrationError(f"{feature_message}; shape matching failed too: {exc}") from None
+    inl = [p for p in match.matches if p.inlier]
+    a = (np.c_[np.float64([p.frame_xy for p in inl]), np.ones(len(inl))] @ to_full.T)[:, :2]
+    b = np.float64([p.reference_xy for p in inl])
+    H = match.transform @ np.linalg.inv(to_full)
+    proj = np.c_[a, np.ones(len(a))] @ H.T
+    rmse = float(np.sqrt(np.mean(np.sum((proj[:, :2] / proj[:, 2:3] - b) ** 2, axis=1))))
+    keep = _spread(a, config.max_gcps, (h, w)) if len(a) > config.max_gcps else np.arange(len(a))
+    obs = []
+    for j, ((u, v), (col, row)) in enumerate(zip(a[keep], b[keep])):
+        c, r = col + 0.5, row + 0.5
+        mx, my = ref_t.c + c * ref_t.a + r * ref_t.b, ref_t.f + c * ref_t.d + r * ref_t.e
+        obs.append(GcpObservation(float(mx), float(my), float(u), float(v), name=f"shape{j + 1:02d}"))
+    gcps = GcpSet(tuple(obs), crs_string(CRS.from_user_input(ref_crs.to_wkt())), str(config.image))
+    write_gcp_layer(gcps, config.output)
+    mon.step(1.0)
+    log.info("shape-matching fallback used: %d building pairs, %d consistent (RMSE %.2f reference px); "
+             "%d GCPs written", len(match.matches), len(inl), rmse, len(obs))
+    return AutoGcpResult(str(config.output), gcps, len(match.matches), len(inl), f, H, rmse, "shapes")
 
 
 def _image_bounds(transform, crs, shape, reference: str) -> Optional[Tuple[float, float, float, float]]:
@@ -259,3 +363,15 @@ def photo_expectation(photo: str, crs: str, hfov_deg: float = 0.0,
         raise InputError(f"{photo}: no GPS position in the metadata")
     c = fps[0].corners
     return (float(c[:, 0].min()), float(c[:, 1].min()), float(c[:, 0].max()), float(c[:, 1].max())), fps[0].gsd
+
+
+def photo_corners(photo: str, crs: str, hfov_deg: float = 0.0,
+                  altitude: float = 0.0) -> Tuple[Tuple[float, float], ...]:
+    """Map positions (in `crs`) of a photo's TL, TR, BR, BL corners from its EXIF/XMP footprint."""
+    from .footprints import FootprintConfig, compute_footprints
+
+    folder, name = str(Path(photo).parent), Path(photo).name
+    fps = [f for f in compute_footprints(FootprintConfig(folder, "", hfov_deg, altitude, crs=crs)) if f.file == name]
+    if not fps:
+        raise InputError(f"{photo}: no GPS position in the metadata")
+    return tuple((float(x), float(y)) for x, y in fps[0].corners)

@@ -32,7 +32,7 @@
             <translation>Points d'appui automatiques</translation>
         </message>
         <message>
-            <location filename="../processing/algorithms/auto_gcps_from_reference.py" line="100" />
+            <location filename="../processing/algorithms/auto_gcps_from_reference.py" line="121" />
             <source>The reference raster has no CRS</source>
             <translation>Le raster de référence n'a pas de SCR</translation>
         </message>
@@ -149,16 +149,50 @@
             <translation>EQM de reprojection</translation>
         </message>
         <message>
-            <source>Reprojection RMSE of the inliers under the homography, in working pixels.</source>
-            <translation>EQM de reprojection des inliers selon l'homographie, en pixels de travail.</translation>
-        </message>
-        <message>
             <source>SIFT</source>
             <translation>SIFT</translation>
         </message>
         <message>
             <source>Search margin (fraction of the expected area)</source>
             <translation>Marge de recherche (fraction de la zone attendue)</translation>
+        </message>
+        <message>
+            <source>Building outlines</source>
+            <translation>Contours des bâtiments</translation>
+        </message>
+        <message>
+            <source>Shape-matching fallback</source>
+            <translation>Secours par appariement de formes</translation>
+        </message>
+        <message>
+            <source>Matching method</source>
+            <translation>Méthode d'appariement</translation>
+        </message>
+        <message>
+            <location filename="../processing/algorithms/auto_gcps_from_reference.py" line="118" />
+            <source>The shape-matching fallback needs the building outlines</source>
+            <translation>Le secours par appariement de formes nécessite les contours des bâtiments</translation>
+        </message>
+        <message>
+            <location filename="../processing/algorithms/auto_gcps_from_reference.py" line="141" />
+            <source>The building outlines must be a vector file, not a {} layer</source>
+            <translation>Les contours des bâtiments doivent être un fichier vecteur, pas une couche {}</translation>
+        </message>
+        <message>
+            <source>Building outlines (polygon layer, any CRS, e.g. an OpenStreetMap export) used by the shape-matching fallback.</source>
+            <translation>Contours des bâtiments (couche de polygones, tout SCR, par ex. un export OpenStreetMap) utilisés par le secours par appariement de formes.</translation>
+        </message>
+        <message>
+            <source>How the GCPs were found: 'features' or 'shapes' (the fallback).</source>
+            <translation>Comment les points d'appui ont été trouvés : « features » (points caractéristiques) ou « shapes » (le secours par formes).</translation>
+        </message>
+        <message>
+            <source>Reprojection RMSE of the inliers under the homography, in working pixels (reference pixels for shapes).</source>
+            <translation>EQM de reprojection des inliers selon l'homographie, en pixels de travail (pixels de référence pour les formes).</translation>
+        </message>
+        <message>
+            <source>When feature matching finds too few consistent matches (low-texture or outdated imagery), match the building shapes segmented in the image to the outlines and write one GCP per matched building (names 'shape01'...). Needs the outlines and the image's pixel size, georeference or photo footprint.</source>
+            <translation>Quand l'appariement de points caractéristiques trouve trop peu de correspondances cohérentes (image peu texturée ou référence périmée), apparie les formes des bâtiments segmentés dans l'image aux contours et écrit un point d'appui par bâtiment apparié (noms « shape01 »…). Nécessite les contours et la taille de pixel de l'image, son géoréférencement ou l'emprise de la photo.</translation>
         </message>
     </context>
     <context>

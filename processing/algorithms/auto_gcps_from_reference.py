@@ -1,13 +1,16 @@
-"""uavmosaic:auto_gcps_from_reference: GCPs by feature matching against a reference map (core.autogcp)."""
+"""uavmosaic:auto_gcps_from_reference: GCPs by feature (or building shape) matching against a reference map."""
 from __future__ import annotations
 
 from typing import Any, Dict, Optional
 
 from qgis.core import (
+    QgsProcessing,
     QgsProcessingContext,
     QgsProcessingException,
     QgsProcessingFeedback,
     QgsProcessingOutputNumber,
+    QgsProcessingOutputString,
+    QgsProcessingParameterBoolean,
     QgsProcessingParameterDefinition,
     QgsProcessingParameterEnum,
     QgsProcessingParameterExtent,
@@ -15,6 +18,7 @@ from qgis.core import (
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
     QgsProcessingParameterVectorDestination,
+    QgsProcessingParameterVectorLayer,
 )
 
 from ...core import autogcp
@@ -38,7 +42,7 @@ class AutoGcpsFromReference(UavAlgorithm):
     DISPLAY_NAME = "Automatic GCPs from a reference map"
     GROUP = "georeferencing"
     INPUT, REFERENCE, DETECTOR, EXTENT, IMAGE_GSD, OUTPUT = "INPUT", "REFERENCE", "DETECTOR", "EXTENT", "IMAGE_GSD", "OUTPUT"
-    PHOTO_EXTENT = "PHOTO_EXTENT"
+    PHOTO_EXTENT, OUTLINES, USE_SHAPES = "PHOTO_EXTENT", "OUTLINES", "USE_SHAPES"
     HELP = {
         "short": "Finds ground control points by matching a mosaic or a photo to a georeferenced reference "
         "raster (orthophoto, satellite image): the reference is cropped to the expected area plus a margin, "
@@ -59,11 +63,19 @@ class AutoGcpsFromReference(UavAlgorithm):
         "MAX_GCPS": "Most GCPs written, spread over the image on a grid.",
         "MIN_INLIERS": "Fewest RANSAC-consistent matches accepted.",
         "MARGIN": "Margin added around the expected area, as a fraction of its size.",
+        "OUTLINES": "Building outlines (polygon layer, any CRS, e.g. an OpenStreetMap export) used by the "
+        "shape-matching fallback.",
+        "USE_SHAPES": "When feature matching finds too few consistent matches (low-texture or outdated imagery), "
+        "match the building shapes segmented in the image to the outlines and write one GCP per matched "
+        "building (names 'shape01'...). Needs the outlines and the image's pixel size, georeference or photo "
+        "footprint.",
         "OUTPUT": "GCP layer (GeoPackage points in the reference CRS with pixel_x/pixel_y fields).",
         "MATCHES": "Matches passing the ratio test.",
         "INLIERS": "Matches consistent with the RANSAC homography.",
         "GCPS": "Number of GCPs written.",
-        "RMSE_PX": "Reprojection RMSE of the inliers under the homography, in working pixels.",
+        "RMSE_PX": "Reprojection RMSE of the inliers under the homography, in working pixels (reference "
+        "pixels for shapes).",
+        "METHOD": "How the GCPs were found: 'features' or 'shapes' (the fallback).",
     }
 
     def initAlgorithm(self, config: Optional[Dict[str, Any]] = None) -> None:  # noqa: N802
@@ -82,9 +94,14 @@ class AutoGcpsFromReference(UavAlgorithm):
             param = QgsProcessingParameterNumber(key, self.tr(label), kind, getattr(DEFAULTS, field), False, low, high)
             param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
             self.addParameter(param)
+        self.addParameter(QgsProcessingParameterVectorLayer(self.OUTLINES, self.tr("Building outlines"),
+                                                            [QgsProcessing.TypeVectorPolygon], optional=True))
+        self.addParameter(QgsProcessingParameterBoolean(self.USE_SHAPES, self.tr("Shape-matching fallback"),
+                                                        defaultValue=False))
         self.addParameter(QgsProcessingParameterVectorDestination(self.OUTPUT, self.tr("Automatic GCPs")))
         for key, label in (("MATCHES", "Matches"), ("INLIERS", "Inliers"), ("GCPS", "GCPs"), ("RMSE_PX", "Reprojection RMSE")):
             self.addOutput(QgsProcessingOutputNumber(key, self.tr(label)))
+        self.addOutput(QgsProcessingOutputString("METHOD", self.tr("Matching method")))
 
     def autogcp_config(self, parameters: Dict[str, Any], context: QgsProcessingContext) -> AutoGcpConfig:
         """The AutoGcpConfig the parameters describe (only EXIF is read, for a photo footprint)."""
@@ -94,19 +111,36 @@ class AutoGcpsFromReference(UavAlgorithm):
         if parameters.get(self.EXTENT):
             r = self.parameterAsExtent(parameters, self.EXTENT, context, ref_crs)
             bounds = (r.xMinimum(), r.yMinimum(), r.xMaximum(), r.yMaximum())
-        photo = self.parameterAsFile(parameters, self.PHOTO_EXTENT, context)
+        photo, corners = self.parameterAsFile(parameters, self.PHOTO_EXTENT, context), None
+        outlines = self.outline_source(parameters, context)
+        use_shapes = self.parameterAsBoolean(parameters, self.USE_SHAPES, context)
+        if use_shapes and not outlines:
+            raise QgsProcessingException(self.tr("The shape-matching fallback needs the building outlines"))
         if photo:
             if not ref_crs.isValid():
                 raise QgsProcessingException(self.tr("The reference raster has no CRS"))
             photo_bounds, photo_gsd = self.run_core(None, autogcp.photo_expectation, photo, ref_crs.authid() or ref_crs.toWkt())
             bounds, gsd = bounds or photo_bounds, gsd or photo_gsd
+            if use_shapes:
+                corners = self.run_core(None, autogcp.photo_corners, photo, ref_crs.authid() or ref_crs.toWkt())
         output = self.parameterAsOutputLayer(parameters, self.OUTPUT, context)
         numbers = {field: (self.parameterAsInt if integer else self.parameterAsDouble)(parameters, key, context)
                    for key, field, _, integer, *_ in NUMBERS}
         return AutoGcpConfig(image=self.raster_file(parameters, self.INPUT, context), reference=reference,
                              output=output if output.lower().endswith(".gpkg") else output.rsplit(".", 1)[0] + ".gpkg",
                              detector=DETECTOR_KEYS[self.parameterAsEnum(parameters, self.DETECTOR, context)],
-                             expected_bounds=bounds, image_gsd=gsd, **numbers)
+                             expected_bounds=bounds, image_gsd=gsd, outlines=outlines, use_shapes=use_shapes,
+                             expected_corners=corners, **numbers)
+
+    def outline_source(self, parameters: Dict[str, Any], context: QgsProcessingContext) -> Optional[str]:
+        """OGR source ('file|layername=x') of the outline layer, None when not given."""
+        if not parameters.get(self.OUTLINES):
+            return None
+        layer = self.parameterAsVectorLayer(parameters, self.OUTLINES, context)
+        if layer is not None and layer.providerType() != "ogr":
+            raise QgsProcessingException(
+                self.tr("The building outlines must be a vector file, not a {} layer").format(layer.providerType()))
+        return layer.source() if layer is not None else None
 
     def processAlgorithm(self, parameters: Dict[str, Any], context: QgsProcessingContext,  # noqa: N802
                          feedback: QgsProcessingFeedback) -> Dict[str, Any]:
@@ -118,4 +152,4 @@ class AutoGcpsFromReference(UavAlgorithm):
         self.load_on_completion(context, result.output, self.tr("Automatic GCPs"), self.OUTPUT)
         style_on_load(self, context, result.output, GcpStyle())
         return {self.OUTPUT: result.output, "MATCHES": result.matches, "INLIERS": result.inliers,
-                "GCPS": len(result.gcps), "RMSE_PX": result.rmse_px}
+                "GCPS": len(result.gcps), "RMSE_PX": result.rmse_px, "METHOD": result.method}
