@@ -220,18 +220,25 @@ def test_other_wrappers_build_their_configs(qgis_app, pixel_mosaic, tmp_path):
 @pytest.mark.qgis
 def test_loaded_layers_get_their_styles(qgis_app, pixel_mosaic, tmp_path):
     from qgis.core import QgsGraduatedSymbolRenderer, QgsProcessingContext, QgsVectorLayer
-    from uavmosaic.processing.algorithms.compare_with_reference import ArrowStyle
-    from uavmosaic.processing.algorithms.georeference_with_gcps import GcpStyle
+    from uavmosaic.processing.algorithms.auto_gcps_from_reference import AutoGcpsFromReference
+    from uavmosaic.processing.algorithms.compare_with_reference import CompareWithReference
+    from uavmosaic.processing.algorithms.georeference_with_gcps import GeoreferenceWithGcps
+    from uavmosaic.processing.styles import QmlStyle, style_path
+
+    assert GeoreferenceWithGcps.OUTPUT_STYLES == {"OUTPUT_GCPS": "gcps_residual.qml"}
+    assert AutoGcpsFromReference.OUTPUT_STYLES == {"OUTPUT": "gcps_residual.qml"}
+    assert CompareWithReference.OUTPUT_STYLES == {"OUTPUT": "displacement_arrows.qml"}
 
     layer = QgsVectorLayer(str(pixel_mosaic["layer"]), "gcps", "ogr")
     assert layer.isValid()
-    GcpStyle().postProcessLayer(layer, QgsProcessingContext(), None)
+    QmlStyle(style_path("gcps_residual.qml")).postProcessLayer(layer, QgsProcessingContext(), None)
     assert isinstance(layer.renderer(), QgsGraduatedSymbolRenderer) and layer.renderer().classAttribute() == "residual"
     assert layer.labelsEnabled() and layer.labeling().settings().fieldName == "name"
     res = compare_with_reference_for_style(pixel_mosaic, tmp_path)
     arrows = QgsVectorLayer(res, "arrows", "ogr")
-    ArrowStyle().postProcessLayer(arrows, QgsProcessingContext(), None)
-    assert arrows.renderer().symbol().symbolLayer(0).layerType() == "ArrowLine"
+    QmlStyle(style_path("displacement_arrows.qml")).postProcessLayer(arrows, QgsProcessingContext(), None)
+    categories = arrows.renderer().categories()
+    assert categories and all(c.symbol().symbolLayer(0).layerType() == "ArrowLine" for c in categories)
 
 
 def compare_with_reference_for_style(pixel_mosaic, tmp_path):

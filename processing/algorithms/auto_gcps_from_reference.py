@@ -24,7 +24,6 @@ from qgis.core import (
 from ...core import autogcp
 from ...core.autogcp import DETECTORS, AutoGcpConfig
 from ..base import UavAlgorithm
-from .georeference_with_gcps import GcpStyle, style_on_load
 
 DEFAULTS = AutoGcpConfig("", "", "")
 DETECTOR_KEYS = tuple(DETECTORS)
@@ -41,6 +40,7 @@ class AutoGcpsFromReference(UavAlgorithm):
     NAME = "auto_gcps_from_reference"
     DISPLAY_NAME = "Automatic GCPs from a reference map"
     GROUP = "georeferencing"
+    OUTPUT_STYLES = {"OUTPUT": "gcps_residual.qml"}
     INPUT, REFERENCE, DETECTOR, EXTENT, IMAGE_GSD, OUTPUT = "INPUT", "REFERENCE", "DETECTOR", "EXTENT", "IMAGE_GSD", "OUTPUT"
     PHOTO_EXTENT, OUTLINES, USE_SHAPES = "PHOTO_EXTENT", "OUTLINES", "USE_SHAPES"
     HELP = {
@@ -150,6 +150,5 @@ class AutoGcpsFromReference(UavAlgorithm):
         if result is None:
             return {}
         self.load_on_completion(context, result.output, self.tr("Automatic GCPs"), self.OUTPUT)
-        style_on_load(self, context, result.output, GcpStyle())
         return {self.OUTPUT: result.output, "MATCHES": result.matches, "INLIERS": result.inliers,
                 "GCPS": len(result.gcps), "RMSE_PX": result.rmse_px, "METHOD": result.method}

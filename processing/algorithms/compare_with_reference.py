@@ -5,11 +5,7 @@ import math
 from typing import Any, Dict, Optional
 
 from qgis.core import (
-    QgsArrowSymbolLayer,
-    QgsLineSymbol,
-    QgsMapLayer,
     QgsProcessingContext,
-    QgsProcessingLayerPostProcessorInterface,
     QgsProcessingFeedback,
     QgsProcessingOutputNumber,
     QgsProcessingOutputString,
@@ -19,15 +15,11 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
     QgsProcessingParameterString,
     QgsProcessingParameterVectorDestination,
-    QgsSingleSymbolRenderer,
-    QgsVectorLayer,
 )
-from qgis.PyQt.QtGui import QColor
 
 from ...core import compare
 from ...core.compare import CompareConfig
 from ..base import UavAlgorithm
-from .georeference_with_gcps import style_on_load
 
 DEFAULTS = CompareConfig("", "", "")
 STATS = {"COUNT": "count", "MEAN_DX": "mean_dx", "MEAN_DY": "mean_dy", "MEAN_OFFSET": "mean_offset",
@@ -37,33 +29,13 @@ NUMBERS = (("WINDOW", "window", "Correlation window (pixels)", 16, 1024),
            ("SEARCH", "search_px", "Outline search radius (pixels)", 2, 200))
 
 
-class ArrowStyle(QgsProcessingLayerPostProcessorInterface):
-    """Draws displacement lines as arrows pointing at the reference position."""
-
-    def postProcessLayer(self, layer: QgsMapLayer, context: QgsProcessingContext,  # noqa: N802
-                         feedback: QgsProcessingFeedback) -> None:
-        """Single arrow symbol (no-op for non-vector layers)."""
-        if not isinstance(layer, QgsVectorLayer):
-            return
-        arrow = QgsArrowSymbolLayer()
-        arrow.setColor(QColor(215, 25, 28))
-        arrow.setArrowWidth(0.6)
-        arrow.setArrowStartWidth(0.6)
-        arrow.setHeadLength(2.0)
-        arrow.setHeadThickness(1.5)
-        arrow.setIsCurved(False)
-        symbol = QgsLineSymbol()
-        symbol.changeSymbolLayer(0, arrow)  # the symbol takes ownership of the layer
-        layer.setRenderer(QgsSingleSymbolRenderer(symbol))
-        layer.triggerRepaint()
-
-
 class CompareWithReference(UavAlgorithm):
     """Offsets between a georeferenced raster and a reference raster or outline layer."""
 
     NAME = "compare_with_reference"
     DISPLAY_NAME = "Compare with reference"
     GROUP = "georeferencing"
+    OUTPUT_STYLES = {"OUTPUT": "displacement_arrows.qml"}
     INPUT, REFERENCE, REFERENCE_LAYER, OUTPUT = "INPUT", "REFERENCE", "REFERENCE_LAYER", "OUTPUT"
     HELP = {
         "short": "Measures the positional error of a georeferenced raster against a reference: a raster "
@@ -127,7 +99,6 @@ class CompareWithReference(UavAlgorithm):
         if result is None:
             return {}
         self.load_on_completion(context, result.output, self.tr("Displacement arrows"), self.OUTPUT)
-        style_on_load(self, context, result.output, ArrowStyle())
         outputs: Dict[str, Any] = {self.OUTPUT: result.output, "MODE": result.mode, "OUTLIERS": result.outliers}
         for key, attr in STATS.items():
             value = float(getattr(result.stats, attr))

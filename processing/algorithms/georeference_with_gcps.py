@@ -5,14 +5,7 @@ import math
 from typing import Any, Dict, Optional
 
 from qgis.core import (
-    QgsClassificationJenks,
-    QgsGradientColorRamp,
-    QgsGraduatedSymbolRenderer,
-    QgsMapLayer,
-    QgsMarkerSymbol,
-    QgsPalLayerSettings,
     QgsProcessingContext,
-    QgsProcessingLayerPostProcessorInterface,
     QgsProcessingFeedback,
     QgsProcessingOutputFile,
     QgsProcessingOutputNumber,
@@ -27,10 +20,7 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
     QgsProcessingParameterString,
     QgsProcessingParameterVectorDestination,
-    QgsVectorLayer,
-    QgsVectorLayerSimpleLabeling,
 )
-from qgis.PyQt.QtGui import QColor
 
 from ...core import georef
 from ...core.gcp import LayerFields
@@ -45,41 +35,13 @@ FIELD_PARAMS = (("PIXEL_X_FIELD", "pixel_x", "Pixel x field"), ("PIXEL_Y_FIELD",
                 ("NAME_FIELD", "name", "GCP name field"), ("IMAGE_FIELD", "image", "Photo name field"))
 
 
-class GcpStyle(QgsProcessingLayerPostProcessorInterface):
-    """Styles a loaded GCP layer: points labelled by name, coloured green to red by residual."""
-
-    def postProcessLayer(self, layer: QgsMapLayer, context: QgsProcessingContext,  # noqa: N802
-                         feedback: QgsProcessingFeedback) -> None:
-        """Graduated residual renderer and name labels (no-op for non-vector layers)."""
-        if not isinstance(layer, QgsVectorLayer) or layer.fields().indexOf("residual") < 0:
-            return
-        renderer = QgsGraduatedSymbolRenderer("residual")
-        renderer.setSourceSymbol(QgsMarkerSymbol.createSimple({"name": "cross2", "size": "4", "outline_width": "0.6"}))
-        renderer.setSourceColorRamp(QgsGradientColorRamp(QColor(26, 150, 65), QColor(215, 25, 28)))
-        renderer.setClassificationMethod(QgsClassificationJenks())
-        renderer.updateClasses(layer, 5)
-        layer.setRenderer(renderer)
-        labels = QgsPalLayerSettings()
-        labels.fieldName = "name"
-        layer.setLabeling(QgsVectorLayerSimpleLabeling(labels))
-        layer.setLabelsEnabled(True)
-        layer.triggerRepaint()
-
-
-def style_on_load(alg: UavAlgorithm, context: QgsProcessingContext, path: str,
-                  styler: QgsProcessingLayerPostProcessorInterface) -> None:
-    """Attach `styler` to a layer loaded on completion; the algorithm keeps it alive for the run."""
-    if context.willLoadLayerOnCompletion(path):
-        alg.styler = styler
-        context.layerToLoadOnCompletionDetails(path).setPostProcessor(styler)
-
-
 class GeoreferenceWithGcps(UavAlgorithm):
     """Georeference a raster (mosaic, pixel space or not) with ground control points."""
 
     NAME = "georeference_with_gcps"
     DISPLAY_NAME = "Georeference with GCPs"
     GROUP = "georeferencing"
+    OUTPUT_STYLES = {"OUTPUT_GCPS": "gcps_residual.qml"}
     INPUT, GCPS, REPORT, MODEL, ROBUST, CRS = "INPUT", "GCPS", "REPORT", "MODEL", "ROBUST", "CRS"
     RESOLUTION, CHECKPOINTS, SKIP_MALFORMED = "RESOLUTION", "CHECKPOINTS", "SKIP_MALFORMED"
     OUTPUT, OUTPUT_GCPS = "OUTPUT", "OUTPUT_GCPS"
@@ -181,7 +143,6 @@ class GeoreferenceWithGcps(UavAlgorithm):
             return {}
         self.load_on_completion(context, result.output, self.tr("Georeferenced raster"), self.OUTPUT)
         self.load_on_completion(context, result.gcp_layer, self.tr("GCPs"), self.OUTPUT_GCPS)
-        style_on_load(self, context, result.gcp_layer, GcpStyle())
         outputs: Dict[str, Any] = {self.OUTPUT: result.output, self.OUTPUT_GCPS: result.gcp_layer,
                                    "POINTS_FILE": result.points_file, "EXCLUDED": ",".join(result.fit.excluded)}
         for key, attr in NUMBERS.items():
