@@ -54,6 +54,23 @@ def detector(method: str, max_keypoints: int):
         raise MissingDependencyError(f"OpenCV in this Python lacks {method.upper()} ({exc})") from None
 
 
+def spread(pts: np.ndarray, response: np.ndarray, shape: tuple, cap: int, cells: int = 48) -> np.ndarray:
+    """Indices of at most `cap` keypoints spread over the image: the strongest of every grid cell
+    first, then the second strongest, and so on. A plain response cut puts most keypoints on
+    high-contrast clutter (window grids, roof edges) and leaves the ground plane with too few."""
+    if len(pts) <= cap:
+        return np.arange(len(pts))
+    h, w = shape[:2]
+    nx = max(1, int(round(math.sqrt(cells * w / h))))
+    ny = max(1, int(round(cells / nx)))
+    cell = np.minimum(pts[:, 1] * ny // h, ny - 1).astype(int) * nx + np.minimum(pts[:, 0] * nx // w, nx - 1).astype(int)
+    order = np.lexsort((-response, cell))
+    first = np.r_[0, np.flatnonzero(np.diff(cell[order])) + 1]
+    rank = np.arange(len(order)) - np.repeat(first, np.diff(np.r_[first, len(order)]))
+    chosen = order[np.lexsort((-response[order], rank))[:cap]]
+    return np.sort(chosen)
+
+
 def working_scale(width: int, height: int, megapixels: float) -> float:
     return min(1.0, math.sqrt(megapixels * 1e6 / (width * height)))
 
@@ -75,14 +92,14 @@ def extract(path: str, camera: Camera, method: str = "sift", megapixels: float =
     small = cv2.resize(img, None, fx=s, fy=s, interpolation=cv2.INTER_AREA) if s < 1 else img
     sharpness = float(cv2.Laplacian(small, cv2.CV_32F).var())
     thumb = cv2.GaussianBlur(cv2.resize(img, None, fx=THUMB, fy=THUMB, interpolation=cv2.INTER_AREA), (0, 0), 1.5)
-    det = detector(method, max_keypoints)
+    det = detector(method, 3 * max_keypoints)
     kps, desc = det.detectAndCompute(small, None)
     if desc is None or not kps:
         return Features(np.zeros((0, 2)), np.zeros((0, 32), np.uint8), thumb, s, sharpness)
-    if len(kps) > max_keypoints:
-        order = np.argsort([-k.response for k in kps])[:max_keypoints]
-        kps = [kps[i] for i in order]
-        desc = desc[order]
     pts = np.array([k.pt for k in kps], np.float64)
+    keep = spread(pts, np.array([k.response for k in kps]), small.shape, max_keypoints)
+    pts, desc = pts[keep], desc[keep]
+    if desc.dtype == np.float32:  # SIFT values are whole numbers in 0..255: a lossless quarter of the memory
+        desc = np.clip(desc, 0, 255).astype(np.uint8)
     full = (pts + 0.5) / s - 0.5
     return Features(camera.undistort_pixels(full), desc, thumb, s, sharpness)

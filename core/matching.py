@@ -37,6 +37,7 @@ class PairMatch:
     inliers: int
     confidence: float
     removed_by_disparity: int
+    off_plane: int  # unmatched by the plane but explained as parallax of raised objects
     residual_px: float
     disparity_at: np.ndarray
     disparity: np.ndarray
@@ -59,6 +60,11 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     return sorted(pairs)
 
 
+def _descriptors(f: Features, method: str) -> np.ndarray:
+    """Descriptors as the matcher wants them: bytes for binary ones, float32 for FLANN."""
+    return np.ascontiguousarray(f.descriptors if method in BINARY else np.float32(f.descriptors))
+
+
 def build_index(f: Features, method: str):
     """A matcher trained once on a frame's descriptors and reused for all its pairs: FLANN k-d
     trees for float descriptors (SIFT), brute-force Hamming for binary ones."""
@@ -66,19 +72,22 @@ def build_index(f: Features, method: str):
         m = cv2.BFMatcher(cv2.NORM_HAMMING)
     else:
         m = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 32})
-    m.add([np.ascontiguousarray(f.descriptors)])
+    m.add([_descriptors(f, method)])
     m.train()
     return m
 
 
-def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, index=None) -> Optional[PairMatch]:
+def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, index=None,
+               centre=None) -> Optional[PairMatch]:
     """Ratio-test matches j -> i, RANSAC, disparity filter; None when the pair is not verified.
 
-    `index` is `build_index(fi, ...)` when the caller reuses it over several pairs of frame i."""
+    `index` is `build_index(fi, ...)` when the caller reuses it over several pairs of frame i.
+    `centre` is the principal point (undistorted pixels); with the disparity filter on, matches
+    explained as parallax of raised objects do not lower the confidence (see `disparity`)."""
     if len(fi.points) < cfg.min_inliers or len(fj.points) < cfg.min_inliers:
         return None
     index = index if index is not None else build_index(fi, cfg.method)
-    knn = index.knnMatch(np.ascontiguousarray(fj.descriptors), k=2)
+    knn = index.knnMatch(_descriptors(fj, cfg.method), k=2)
     good = [m[0] for m in knn if len(m) == 2 and m[0].distance < cfg.ratio * m[1].distance]
     if len(good) < cfg.min_inliers:
         return None
@@ -91,20 +100,20 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, ind
         return None
     removed, first = 0, inl.copy()
     vectors = transforms.apply(h, src) - dst
-    if cfg.disparity_px is not None:
-        limit = cfg.disparity_px * scale
-    else:  # from the scene: 3x the median residual of the first fit, within [1 px, RANSAC threshold]
-        mag = np.hypot(vectors[inl, 0], vectors[inl, 1])
-        limit = float(np.clip(3.0 * np.median(mag), scale, thresh))
-    if cfg.disparity_px is None or cfg.disparity_px > 0:
-        res = disparity.filter_matches(cfg.model, src, dst, h, inl, limit, thresh)
-        h, inl, removed = res.transform, res.keep, res.removed
-    n_in = int(inl.sum())
-    if n_in < cfg.min_inliers:
-        return None
-    conf = n_in / (8.0 + 0.3 * len(good))
+    depth = cfg.disparity_px is None or cfg.disparity_px > 0
+    off_plane = int((disparity.parallax(h, src, dst, centre, thresh) & ~inl).sum()) if depth and centre is not None else 0
+    # verified on the RANSAC fit, as OpenCV's stitcher; the disparity filter only refines it
+    conf = int(first.sum()) / (8.0 + 0.3 * (len(good) - off_plane))
     if conf < 1.0:
         return None
+    if depth:
+        if cfg.disparity_px is not None:
+            limit = cfg.disparity_px * scale
+        else:  # from the scene: 3x the median residual of the first fit, within [1 px, RANSAC threshold]
+            limit = float(np.clip(3.0 * np.median(np.hypot(*vectors[inl].T)), scale, thresh))
+        res = disparity.filter_matches(cfg.model, src, dst, h, inl, limit, thresh, cfg.min_inliers)
+        h, inl, removed = res.transform, res.keep, res.removed
+    n_in = int(inl.sum())
     resid = float(np.sqrt(np.mean(np.sum((transforms.apply(h, src[inl]) - dst[inl]) ** 2, axis=1))))
-    return PairMatch(i, j, h, src[inl], dst[inl], len(good), n_in, conf, removed, resid,
+    return PairMatch(i, j, h, src[inl], dst[inl], len(good), n_in, conf, removed, off_plane, resid,
                      dst[first], vectors[first])

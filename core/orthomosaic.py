@@ -188,7 +188,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
 
     def _match(i):
         index = build_index(feats[i], cfg.method) if len(feats[i].points) else None
-        out = [match_pair(i, j, feats[i], feats[j], mcfg, index) if index is not None else None for j in groups[i]]
+        out = [match_pair(i, j, feats[i], feats[j], mcfg, index, (ucam.cx, ucam.cy)) if index is not None else None for j in groups[i]]
         cnt[0] += len(groups[i])
         mmon.progress(cnt[0] / max(1, len(pairs_idx)))
         return out
@@ -447,6 +447,7 @@ def _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid: Out
         "frames": rows,
         "pairs": [{"i": p.i, "j": p.j, "files": [frames[p.i].name, frames[p.j].name], "matches": p.matches,
                    "inliers": p.inliers, "confidence": p.confidence, "removed_by_disparity": p.removed_by_disparity,
+                   "off_plane": p.off_plane,
                    "residual_px": p.residual_px} for p in pairs],
         "timings_s": timings,
     }

@@ -1,0 +1,80 @@
+"""Keypoint spreading, descriptor storage and the depth-disparity analysis of matches, against
+exact two-view geometry."""
+import numpy as np
+
+from uavmosaic.core import disparity, features, transforms
+from uavmosaic.core import simulate as sim
+from uavmosaic.core.camera import Camera, rotation_nadir
+from uavmosaic.core.matching import MatchConfig, match_pair
+
+
+def test_spread_reaches_every_cell_before_piling_up_on_clutter():
+    rng = np.random.default_rng(0)
+    clutter = rng.uniform([0, 0], [200, 150], (3000, 2))  # strong responses crammed in one corner
+    ground = rng.uniform([0, 0], [800, 600], (400, 2))
+    pts = np.r_[clutter, ground]
+    response = np.r_[rng.uniform(0.5, 1.0, 3000), rng.uniform(0.0, 0.1, 400)]
+    keep = features.spread(pts, response, (600, 800), cap=500, cells=48)
+    assert len(keep) == 500 and len(np.unique(keep)) == 500
+    picked = pts[keep]
+    outside = (picked[:, 0] > 220) | (picked[:, 1] > 170)
+    # a response cut would keep no ground point at all; spreading keeps most of the far cells' points
+    assert outside.sum() > 250
+    assert np.argmax(response) in keep
+    assert np.array_equal(features.spread(pts[:10], response[:10], (600, 800), cap=500), np.arange(10))
+
+
+def test_sift_descriptors_are_stored_as_bytes_and_still_match(tmp_path):
+    r = sim.run_simulation(sim.SimulationConfig(width=320, height=240, lines=1, frames_per_line=2, buildings=0,
+                                                water=False, gcp_targets=0, seed=3), tmp_path / "f")
+    cam = Camera.load(r.camera_json)
+    paths = sorted((tmp_path / "f" / "images").glob("*.jpg"))
+    f0, f1 = (features.extract(str(p), cam, "sift", 0.6, 800) for p in paths)
+    assert f0.descriptors.dtype == np.uint8 and len(f0.points) > 100
+    pair = match_pair(0, 1, f0, f1, MatchConfig(method="sift"))
+    assert pair is not None and pair.inliers > 50
+
+
+def _two_views(rng, n_ground=300, n_raised=150, n_false=150, height=12.0, flying=80.0, base=(0.0, 18.0)):
+    """Matches between two nadir views over flat ground at z=0 with raised points at `height`."""
+    cam = Camera.from_hfov(960, 720, 73.7)
+    Ri, Rj = rotation_nadir(3.0), rotation_nadir(-2.0)
+    Ci, Cj = np.array([0.0, 0.0, flying]), np.array([base[0], base[1], flying])
+    fp = flying * 0.45
+    P = np.c_[rng.uniform(-fp, fp, (n_ground + n_raised, 2)) + np.array(base) / 2,
+              np.r_[np.zeros(n_ground), np.full(n_raised, height)]]
+    xi, xj = cam.project((P - Ci) @ Ri), cam.project((P - Cj) @ Rj)
+    ok = (xi.min(1) > 0) & (xj.min(1) > 0) & (xi[:, 0] < 960) & (xj[:, 0] < 960) & (xi[:, 1] < 720) & (xj[:, 1] < 720)
+    raised = np.r_[np.zeros(n_ground, bool), np.ones(n_raised, bool)][ok]
+    src = np.r_[xj[ok], rng.uniform([0, 0], [960, 720], (n_false, 2))]
+    dst = np.r_[xi[ok], rng.uniform([0, 0], [960, 720], (n_false, 2))]
+    kind = np.r_[np.where(raised, 1, 0), np.full(n_false, 2)]  # 0 ground, 1 raised, 2 false match
+    return cam, src + rng.normal(0, 0.3, src.shape), dst + rng.normal(0, 0.3, dst.shape), kind
+
+
+def test_parallax_tells_raised_objects_from_false_matches():
+    rng = np.random.default_rng(4)
+    cam, src, dst, kind = _two_views(rng)
+    h, inl = transforms.fit("similarity", src, dst, 2.0)
+    assert inl[kind == 0].mean() > 0.95 and not inl[kind == 1].any()  # RANSAC keeps the ground plane
+    px = disparity.parallax(h, src, dst, (cam.cx, cam.cy), 2.0) & ~inl
+    assert px[kind == 1].mean() > 0.95
+    assert px[kind == 2].mean() < 0.05
+    assert not px[kind == 0].any()
+
+
+def test_parallax_is_undecided_without_a_baseline():
+    rng = np.random.default_rng(5)
+    cam, src, dst, kind = _two_views(rng, base=(0.0, 0.5))
+    h, inl = transforms.fit("similarity", src, dst, 2.0)
+    assert not disparity.parallax(h, src, dst, (cam.cx, cam.cy), 2.0).any()
+
+
+def test_disparity_filter_never_unverifies_a_pair():
+    rng = np.random.default_rng(6)
+    cam, src, dst, kind = _two_views(rng, n_ground=40)
+    h, inl = transforms.fit("similarity", src, dst, 2.0)
+    res = disparity.filter_matches("similarity", src, dst, h, inl, 0.01, 2.0, min_keep=15)
+    assert res.removed == 0 and np.array_equal(res.keep, inl)
+    res = disparity.filter_matches("similarity", src, dst, h, inl, 1.0, 2.0, min_keep=15)
+    assert res.keep.sum() >= 15 and (res.keep <= inl).all()
