@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 import math
 import threading
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +23,7 @@ from .progress import Monitor, as_monitor
 log = logging.getLogger(__name__)
 
 STRIP = 512
+GDAL_CACHE_MB = 128
 
 
 @dataclass(frozen=True)
@@ -183,7 +184,8 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
     if crs_wkt:
         profile["crs"] = crs_wkt
     band = max(1, int(feather_px))
-    with atomic_path(path) as tmp:
+    # GDAL's block cache defaults to 5% of RAM and grows with the raster; a fixed cap keeps memory flat
+    with rasterio.Env(GDAL_CACHEMAX=GDAL_CACHE_MB, GDAL_NUM_THREADS=str(max(1, workers))), atomic_path(path) as tmp:
         with rasterio.open(tmp, "w", **profile) as dst:
             dst.colorinterp = [ColorInterp.red, ColorInterp.green, ColorInterp.blue, ColorInterp.alpha]
             n_strips = int(math.ceil(grid.rows / STRIP))
@@ -193,13 +195,12 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
                 r0, r1 = s * STRIP, min(grid.rows, (s + 1) * STRIP)
                 return r0, _composite_strip(frames, camera, labels, f, r0, r1, grid.cols, band, cache)
 
-            # two strips in flight: numpy/OpenCV release the GIL; writes stay in order, in this thread
-            with ThreadPoolExecutor(max(1, workers)) as ex:
-                for s, (r0, out) in enumerate(ex.map(strip, range(n_strips))):
-                    dst.write(out, window=Window(0, r0, grid.cols, out.shape[1]))
-                    mon.step((s + 1) / n_strips * (0.9 if overviews else 1.0))
+            # strips composed in parallel (numpy/OpenCV release the GIL), written in order in this thread
+            for s, (r0, out) in enumerate(_bounded_map(strip, range(n_strips), max(1, workers))):
+                dst.write(out, window=Window(0, r0, grid.cols, out.shape[1]))
+                mon.step((s + 1) / n_strips * (0.9 if overviews else 1.0))
         if overviews:
-            with rasterio.Env(GDAL_NUM_THREADS=str(max(1, workers))), rasterio.open(tmp, "r+") as dst:
+            with rasterio.open(tmp, "r+") as dst:
                 levels = [2 ** k for k in range(1, 8) if max(grid.cols, grid.rows) / 2 ** k >= 256]
                 if levels:
                     dst.build_overviews(levels, Resampling.average)
@@ -211,6 +212,19 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
             cog_tmp.replace(tmp)
     mon.step(1.0)
     return labels
+
+
+def _bounded_map(fn, items, workers: int):
+    """`map` over a thread pool yielding results in order, with at most `workers + 1` tasks in flight
+    (`Executor.map` submits everything at once, so finished strips would pile up in memory)."""
+    pending: deque = deque()
+    with ThreadPoolExecutor(workers) as ex:
+        for item in items:
+            pending.append(ex.submit(fn, item))
+            if len(pending) > workers:
+                yield pending.popleft().result()
+        while pending:
+            yield pending.popleft().result()
 
 
 def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache) -> np.ndarray:
