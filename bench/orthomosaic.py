@@ -2,6 +2,7 @@
 
     python bench/orthomosaic.py                 # 42 frames of 1600x1200, ours vs cv2.Stitcher
     python bench/orthomosaic.py --scale 50 100 200   # time and peak memory as the survey grows
+    python bench/orthomosaic.py --parallax      # dense tall buildings: disparity stage on vs off
 
 Prints figures; asserts nothing. Each measured run is a child process so peak RSS is its own.
 """
@@ -46,7 +47,8 @@ SIMULATE = """
 import json, sys
 from uavmosaic.core.simulate import SimulationConfig, run_simulation
 lines, per_line, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
-r = run_simulation(SimulationConfig(lines=lines, frames_per_line=per_line, water=False), out)
+kw = json.loads(sys.argv[4]) if len(sys.argv) > 4 else {}
+r = run_simulation(SimulationConfig(lines=lines, frames_per_line=per_line, water=False, **kw), out)
 print(json.dumps({"frames": r.frames}))
 """
 
@@ -55,8 +57,9 @@ import json, resource, sys, time
 from uavmosaic.core.orthomosaic import MosaicConfig, build_orthomosaic
 from uavmosaic.core.evaluate import evaluate_mosaic
 flight, out, images = sys.argv[1], sys.argv[2], sys.argv[3]
+kw = json.loads(sys.argv[4]) if len(sys.argv) > 4 else {}
 t = time.perf_counter()
-r = build_orthomosaic(MosaicConfig(images=images, output=out, camera_file=flight + "/truth/camera.json"))
+r = build_orthomosaic(MosaicConfig(images=images, output=out, camera_file=flight + "/truth/camera.json", **kw))
 dt = time.perf_counter() - t
 acc = evaluate_mosaic(r.report, flight)
 print(json.dumps({"seconds": dt, "placed": r.placed, "timings": r.timings,
@@ -79,13 +82,30 @@ print(json.dumps({"seconds": dt, "status": int(status), "frames": len(files),
 """
 
 
-def flight(cache: Path, lines: int, per_line: int) -> Path:
-    d = cache / f"flight_{lines}x{per_line}"
+def flight(cache: Path, lines: int, per_line: int, name: str = "", **scene) -> Path:
+    d = cache / f"flight_{lines}x{per_line}{name}"
     if not (d / "truth" / "poses.json").is_file():
-        r = _child(SIMULATE, str(lines), str(per_line), str(d))
+        r = _child(SIMULATE, str(lines), str(per_line), str(d), json.dumps(scene))
         if "error" in r:
             sys.exit(f"simulation failed: {r['error']}")
     return d
+
+
+def parallax(cache: Path) -> None:
+    """Disparity stage (parallax-aware verification + filter) on vs off, same frames, same run."""
+    print(f"{'seed':>4} {'disparity':>9} {'refinement':>10} {'placed':>6} {'relative GSD':>12} {'absolute m':>10}")
+    for seed in (1, 2, 3):
+        d = flight(cache, 3, 14, f"_town{seed}", seed=seed, width=960, height=720, buildings=300,
+                   building_max_height_m=24.0, terrain_relief_m=0.0)
+        for refine in (True, False):
+            for disp in (None, 0.0):
+                r = _child(OURS, str(d), str(d / "bench.tif"), str(d / "images"),
+                           json.dumps({"disparity_px": disp, "global_refinement": refine}))
+                if "error" in r:
+                    print(f"{seed:>4} failed: {r['error']}")
+                    continue
+                print(f"{seed:>4} {'on' if disp is None else 'off':>9} {'on' if refine else 'off':>10} {r['placed']:>6} "
+                      f"{r['relative_gsd']:>12.2f} {r['absolute_m']:>10.2f}", flush=True)
 
 
 def main() -> None:
@@ -93,11 +113,16 @@ def main() -> None:
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench"))
     ap.add_argument("--scale", nargs="*", type=int, help="frame counts for the growth table")
     ap.add_argument("--no-stitcher", action="store_true")
+    ap.add_argument("--parallax", action="store_true",
+                    help="flat town of 300 buildings up to 24 m (30%% of the 80 m flying height), seeds 1-3")
     ap.add_argument("--frames", type=int, default=42, help="first N frames of the 3x14 flight (both tools)")
     a = ap.parse_args()
     cache = Path(a.cache)
     cache.mkdir(parents=True, exist_ok=True)
     print(f"machine: {os.cpu_count()} cores; python {sys.version.split()[0]}")
+    if a.parallax:
+        parallax(cache)
+        return
     if a.scale:
         print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'peak MB':>8}")
         for n in a.scale:
