@@ -23,7 +23,7 @@ from .progress import Monitor, as_monitor
 log = logging.getLogger(__name__)
 
 STRIP = 512
-GDAL_CACHE_MB = 128
+GDAL_CACHE_BYTES = 128 * 2 ** 20  # rasterio hands GDAL_CACHEMAX to GDALSetCacheMax64: bytes
 
 
 @dataclass(frozen=True)
@@ -185,7 +185,7 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
         profile["crs"] = crs_wkt
     band = max(1, int(feather_px))
     # GDAL's block cache defaults to 5% of RAM and grows with the raster; a fixed cap keeps memory flat
-    with rasterio.Env(GDAL_CACHEMAX=GDAL_CACHE_MB, GDAL_NUM_THREADS=str(max(1, workers))), atomic_path(path) as tmp:
+    with rasterio.Env(GDAL_CACHEMAX=GDAL_CACHE_BYTES), atomic_path(path) as tmp:
         with rasterio.open(tmp, "w", **profile) as dst:
             dst.colorinterp = [ColorInterp.red, ColorInterp.green, ColorInterp.blue, ColorInterp.alpha]
             n_strips = int(math.ceil(grid.rows / STRIP))
@@ -200,7 +200,7 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
                 dst.write(out, window=Window(0, r0, grid.cols, out.shape[1]))
                 mon.step((s + 1) / n_strips * (0.9 if overviews else 1.0))
         if overviews:
-            with rasterio.open(tmp, "r+") as dst:
+            with rasterio.Env(GDAL_NUM_THREADS=str(max(1, workers))), rasterio.open(tmp, "r+") as dst:
                 levels = [2 ** k for k in range(1, 8) if max(grid.cols, grid.rows) / 2 ** k >= 256]
                 if levels:
                     dst.build_overviews(levels, Resampling.average)

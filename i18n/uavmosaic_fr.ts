@@ -334,14 +334,6 @@
             <translation>Test du ratio de Lowe : la distance du meilleur appariement doit être inférieure à cette fraction de celle du deuxième.</translation>
         </message>
         <message>
-            <source>Matches whose residual after a first fit exceeds this are removed as off-plane features (buildings, trees) before refitting; empty: half the RANSAC threshold; 0: off.</source>
-            <translation>Les appariements dont le résidu après un premier ajustement dépasse cette valeur sont retirés comme éléments hors du plan (bâtiments, arbres) avant le nouvel ajustement ; vide : la moitié du seuil RANSAC ; 0 : désactivé.</translation>
-        </message>
-        <message>
-            <source>Maximum keypoints kept per frame (strongest first).</source>
-            <translation>Nombre maximal de points caractéristiques conservés par image (les plus forts d'abord).</translation>
-        </message>
-        <message>
             <source>Maximum off-nadir gimbal tilt (degrees)</source>
             <translation>Inclinaison maximale de la nacelle hors nadir (degrés)</translation>
         </message>
@@ -480,6 +472,14 @@
         <message>
             <source>Refine all frames together by robust least squares (default); off: the incremental chain only, as a fast preview or for comparisons with paper 002.</source>
             <translation>Affiner toutes les images ensemble par moindres carrés robustes (par défaut) ; désactivé : la seule chaîne incrémentale, comme aperçu rapide ou pour comparer avec l'article 002.</translation>
+        </message>
+        <message>
+            <source>Depth-disparity filter: matches whose residual after a first fit exceeds this are removed as off-plane features (roofs, walls) before refitting, and matches explained as parallax of raised objects no longer count against a pair's confidence; empty: 3 x the median residual of the first fit (between 1 px and the RANSAC threshold); 0: off.</source>
+            <translation>Filtre de disparité en profondeur : les appariements dont le résidu après un premier ajustement dépasse cette valeur sont retirés comme éléments hors du plan (toits, murs) avant le nouvel ajustement, et les appariements expliqués par la parallaxe d'objets surélevés ne comptent plus contre la confiance d'une paire ; vide : 3 fois le résidu médian du premier ajustement (entre 1 px et le seuil RANSAC) ; 0 : désactivé.</translation>
+        </message>
+        <message>
+            <source>Maximum keypoints kept per frame, spread over the image (the strongest of each grid cell first).</source>
+            <translation>Nombre maximal de points caractéristiques conservés par image, répartis sur l'image (les plus forts de chaque cellule de la grille d'abord).</translation>
         </message>
     </context>
     <context>
@@ -1162,7 +1162,7 @@
             <translation>Points d'appui exclus</translation>
         </message>
         <message>
-            <location filename="../processing/algorithms/georeference_with_gcps.py" line="183" />
+            <location filename="../processing/algorithms/georeference_with_gcps.py" line="145" />
             <source>GCPs</source>
             <translation>Points d'appui</translation>
         </message>

@@ -89,15 +89,17 @@ class BuildOrthomosaic(UavAlgorithm):
         "RATIO": "Lowe ratio test: best match distance must be below this fraction of the second best.",
         "RANSAC_PX": "RANSAC inlier threshold in pixels at the registration resolution.",
         "MEGAPIXELS": "Registration resolution; features are found at this size (0.6 MP as OpenCV's stitcher).",
-        "MAX_KEYPOINTS": "Maximum keypoints kept per frame (strongest first).",
+        "MAX_KEYPOINTS": "Maximum keypoints kept per frame, spread over the image (the strongest of each grid cell first).",
         "GPS_SIGMA": "Standard deviation of GPS positions used to weight them, unless the XMP states RTK accuracy.",
         "MAX_TILT": "Frames whose gimbal pitch departs more than this from nadir (-90 deg) are skipped.",
         "FEATHER": "Width of the blending band across seams, in output pixels.",
         "HFOV": "Horizontal field of view in degrees, used when no camera file is given.",
         "HEIGHT": "Flying height above ground in metres, overriding the XMP RelativeAltitude.",
         "GSD": "Output pixel size in metres; empty: the median frame GSD.",
-        "DISPARITY_PX": "Matches whose residual after a first fit exceeds this are removed as off-plane "
-        "features (buildings, trees) before refitting; empty: half the RANSAC threshold; 0: off.",
+        "DISPARITY_PX": "Depth-disparity filter: matches whose residual after a first fit exceeds this are "
+        "removed as off-plane features (roofs, walls) before refitting, and matches explained as parallax of "
+        "raised objects no longer count against a pair's confidence; empty: 3 x the median residual of the "
+        "first fit (between 1 px and the RANSAC threshold); 0: off.",
         "OUTPUT": "Orthomosaic GeoTIFF (RGB + alpha, tiled, compressed, with overviews).",
         "FOOTPRINTS": "Frame footprints (GeoPackage): file, placed, reason, inliers, confidence, residual.",
         "SEAMS": "Seam lines between frames (GeoPackage).",
