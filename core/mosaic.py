@@ -50,10 +50,15 @@ class OutputGrid:
 
 @dataclass(frozen=True)
 class PlacedFrame:
+    """A frame to composite: `to_mosaic` maps its undistorted pixels to mosaic pixels over the
+    reference plane (seams, extents); `surface`, when terrain is modelled, maps ground points to
+    its pixels over the height field and is what the pixels are sampled through."""
+
     index: int
     path: str
     to_mosaic: np.ndarray
     gain: float = 1.0
+    surface: Optional[object] = None  # placement.SurfaceProjection
 
 
 def frame_outline(camera: Camera, samples: int = 8) -> np.ndarray:
@@ -143,24 +148,29 @@ class _FrameCache:
             return img
 
 
-def _source_maps(camera: Camera, inv: np.ndarray, r0: int, r1: int, c0: int, c1: int, step: int = 8):
+def _source_maps(camera: Camera, fr: PlacedFrame, grid: OutputGrid, r0: int, r1: int, c0: int, c1: int,
+                 step: int = 8):
     """Raw (distorted) frame pixel of every output pixel in the window, via undistorted pixels.
 
     The mapping is smooth, so it is evaluated every `step` pixels and bilinearly upsampled
     (error well below 0.01 px for lens distortion at frame scale)."""
     h, w = r1 - r0, c1 - c0
     gh, gw = (h - 1) // step + 2, (w - 1) // step + 2
-    mu, mv = _exact_maps(camera, inv, r0 + step * np.arange(gh), c0 + step * np.arange(gw))
+    mu, mv = _exact_maps(camera, fr, grid, r0 + step * np.arange(gh), c0 + step * np.arange(gw))
     gx, gy = np.meshgrid(np.arange(w, dtype=np.float32) / step, np.arange(h, dtype=np.float32) / step)
     return (cv2.remap(mu, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE),
             cv2.remap(mv, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE))
 
 
-def _exact_maps(camera: Camera, inv: np.ndarray, rows: np.ndarray, cols: np.ndarray):
+def _exact_maps(camera: Camera, fr: PlacedFrame, grid: OutputGrid, rows: np.ndarray, cols: np.ndarray):
     yy, xx = np.meshgrid(rows.astype(np.float64), cols.astype(np.float64), indexing="ij")
-    q = inv[0, 0] * xx + inv[0, 1] * yy + inv[0, 2], inv[1, 0] * xx + inv[1, 1] * yy + inv[1, 2]
-    w = inv[2, 0] * xx + inv[2, 1] * yy + inv[2, 2]
-    u, v = q[0] / w, q[1] / w
+    if fr.surface is not None:
+        u, v = fr.surface.pixels(grid.x0 + (xx + 0.5) * grid.gsd, grid.y0 - (yy + 0.5) * grid.gsd)
+    else:
+        inv = np.linalg.inv(fr.to_mosaic)
+        q = inv[0, 0] * xx + inv[0, 1] * yy + inv[0, 2], inv[1, 0] * xx + inv[1, 1] * yy + inv[1, 2]
+        w = inv[2, 0] * xx + inv[2, 1] * yy + inv[2, 2]
+        u, v = q[0] / w, q[1] / w
     xn = (u - camera.cx - camera.skew * (v - camera.cy) / camera.fy) / camera.fx
     yn = (v - camera.cy) / camera.fy
     mu, mv = camera.distort_normalized(xn, yn)
@@ -193,7 +203,7 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
             def strip(s):
                 mon.check()
                 r0, r1 = s * STRIP, min(grid.rows, (s + 1) * STRIP)
-                return r0, _composite_strip(frames, camera, labels, f, r0, r1, grid.cols, band, cache)
+                return r0, _composite_strip(frames, camera, labels, f, r0, r1, grid, band, cache)
 
             # strips composed in parallel (numpy/OpenCV release the GIL), written in order in this thread
             for s, (r0, out) in enumerate(_bounded_map(strip, range(n_strips), max(1, workers))):
@@ -227,8 +237,9 @@ def _bounded_map(fn, items, workers: int):
             yield pending.popleft().result()
 
 
-def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache) -> np.ndarray:
+def _composite_strip(frames, camera, labels, f, r0, r1, grid, band, cache) -> np.ndarray:
     """RGBA (4, rows, cols) of output rows [r0, r1): feathered blend of the owning frames."""
+    cols = grid.cols
     lr0, lr1 = max(0, (r0 - band) // f), min(labels.shape[0], (r1 + band) // f + 2)
     low = labels[lr0:lr1]
     up = np.repeat(np.repeat(low, f, axis=0), f, axis=1)
@@ -248,7 +259,7 @@ def _composite_strip(frames, camera, labels, f, r0, r1, cols, band, cache) -> np
         if not len(hit):
             continue
         a0, a1 = int(hit[0]), int(hit[-1]) + 1
-        mu, mv = _source_maps(camera, np.linalg.inv(fr.to_mosaic), r0 + a0, r0 + a1, b0, b1)
+        mu, mv = _source_maps(camera, fr, grid, r0 + a0, r0 + a1, b0, b1)
         valid = ((mu >= 0) & (mv >= 0) & (mu <= camera.width - 1) & (mv <= camera.height - 1)).astype(np.float32)
         img = cache.get(fr.path)
         px = cv2.remap(img, mu, mv, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE).astype(np.float32)

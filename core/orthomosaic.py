@@ -15,7 +15,7 @@ from typing import Dict, List, Optional
 import numpy as np
 from pyproj import CRS
 
-from . import placement, transforms
+from . import placement, terrain, transforms
 from .camera import Camera
 from .errors import InputError, RegistrationError
 from .features import THUMB, extract
@@ -53,6 +53,7 @@ class MosaicConfig:
     gcp_sigma_m: float = 0.05
     global_refinement: bool = True
     estimate_tilt: bool = True
+    terrain: bool = True
     height_m: Optional[float] = None
     max_tilt_deg: float = 15.0
     gsd_m: Optional[float] = None
@@ -199,7 +200,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     timings["matching"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    W, seg = _place(cfg, survey, cam, pairs, usable, reasons, gcps)
+    W, seg, surface = _place(cfg, survey, cam, pairs, usable, reasons, gcps)
     timings["placement"] = time.perf_counter() - t
     mon.step(0.65)
     if not W:
@@ -219,7 +220,8 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
         raise InputError(f"output of {grid.cols}x{grid.rows} px is too large; set a coarser GSD")
     gains = _gains(pairs, feats, W, n) if cfg.gain_compensation else np.ones(n)
     order = sorted(Wg)
-    placed = [PlacedFrame(k, frames[k].path, grid.ground_to_pixel @ Wg[k], float(gains[k])) for k in order]
+    placed = [PlacedFrame(k, frames[k].path, grid.ground_to_pixel @ Wg[k], float(gains[k]),
+                          surface[k].shifted(*origin[:2]) if k in surface else None) for k in order]
     crs_wkt = survey.crs.to_wkt() if survey.crs is not None else None
     labels = composite(placed, ucam, grid, out, crs_wkt, cfg.feather_px, cog=cfg.cog, monitor=mon.sub(0.65, 0.95),
                        workers=cfg.workers)
@@ -236,7 +238,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     timings["layers"] = time.perf_counter() - t
     report_path = Path(cfg.report) if cfg.report else out.with_suffix(".json")
     report = _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid, gains, timings)
-    report["gcps"] = _gcp_residuals(gcps or [], W, cam, frames)
+    report["gcps"] = _gcp_residuals(gcps or [], W, surface, cam, frames)
     with atomic_path(report_path) as tmp:
         tmp.write_text(json.dumps(report, indent=1), encoding="utf-8")
     mon.step(1.0)
@@ -287,10 +289,15 @@ def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
             log.warning("%s skipped: %s", frames[k].name, reasons[k])
     ucam = cam.without_distortion()
     W: Dict[int, np.ndarray] = {}
+    surface: Dict[int, placement.SurfaceProjection] = {}
+    relief = cfg.terrain and survey.georeferenced and cfg.camera_file is not None
+    if cfg.terrain and not relief and survey.georeferenced:
+        log.info("terrain not modelled: it needs a calibrated camera (CAMERA file); with EXIF intrinsics "
+                    "the unmodelled lens distortion would bend the ground into a dome, so the mosaic is planar")
     segments = sorted((s for s in sizes if sizes[s] > 1), key=lambda s: -sizes[s])
     if not survey.georeferenced:
         if not segments:
-            return W, seg
+            return W, seg, surface
         for s in segments[1:]:
             for k in np.flatnonzero(seg == s):
                 reasons[int(k)] = f"disconnected from the main block (segment {s}) and no GPS to place it"
@@ -327,13 +334,25 @@ def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
         gauge = None if priors else members[0]
         sol = placement.refine(sub_pairs, priors, initial, ucam.cx, ucam.cy, gauge=gauge)
         if cfg.estimate_tilt:
+            cell = _terrain_cell(sol.transforms, ucam) if relief else None
             sol = placement.refine_poses(sub_pairs, priors, sol.transforms, ucam.fx, ucam.fy, ucam.cx, ucam.cy,
-                                         gauge=gauge)
+                                         gauge=gauge, terrain_cell=cell)
+            if sol.heights is not None:
+                surface.update({k: placement.SurfaceProjection(q, sol.heights, ucam.fx, ucam.fy, ucam.cx, ucam.cy)
+                                for k, q in sol.poses.items()})
         W.update(sol.transforms)
     for k in list(W):
         if k in reasons:
             W.pop(k)
-    return W, seg
+            surface.pop(k, None)
+    return W, seg, surface
+
+
+def _terrain_cell(W: Dict[int, np.ndarray], ucam) -> float:
+    """Height-field cell: a twelfth of the median frame footprint width, so each cell holds
+    matches from several pairs while rolling terrain stays resolved."""
+    s = np.median([placement.local_scale_heading(v, ucam.cx, ucam.cy)[0] for v in W.values()])
+    return float(s * ucam.width / 12.0)
 
 
 def _anchor(chain, priors, frames, ucam) -> Optional[np.ndarray]:
@@ -360,14 +379,16 @@ def _anchor(chain, priors, frames, ucam) -> Optional[np.ndarray]:
     return A
 
 
-def _gcp_residuals(gcps, W, cam, frames) -> list:
-    """Residual of every GCP observation after placement; far-off ones are flagged with a warning."""
+def _gcp_residuals(gcps, W, surface, cam, frames) -> list:
+    """Residual of every GCP observation after placement (through the terrain surface where it was
+    solved); far-off ones are flagged with a warning."""
     rows = []
     for k, uv, xy, name in gcps:
         if k not in W:
             rows.append({"name": name, "image": frames[k].name, "residual_m": None, "flag": "frame not placed"})
             continue
-        p = transforms.apply(W[k], cam.undistort_pixels(np.array([uv])))[0]
+        und = cam.undistort_pixels(np.array([uv]))
+        p = surface[k].ground(und)[0] if k in surface else transforms.apply(W[k], und)[0]
         rows.append({"name": name, "image": frames[k].name, "dx": float(p[0] - xy[0]), "dy": float(p[1] - xy[1]),
                      "residual_m": float(np.hypot(*(p - xy))), "flag": ""})
     res = np.array([r["residual_m"] for r in rows if r["residual_m"] is not None])
@@ -409,8 +430,23 @@ def _write_confidence(path: Path, frames, pairs) -> None:
                 w.writerow([f.name] + [f"{v:.3f}" for v in row])
 
 
+def report_surface(report: dict, frame: dict) -> Optional[placement.SurfaceProjection]:
+    """The terrain mapping of one placed frame of a report, or None when it was placed over the plane."""
+    hf = (report.get("heights") or {}).get(str(frame.get("segment")))
+    if not frame.get("pose") or hf is None:
+        return None
+    c = report["camera"]
+    return placement.SurfaceProjection(np.array(frame["pose"], float), terrain.HeightField.from_dict(hf),
+                                       c["fx"], c["fy"], c["cx"], c["cy"])
+
+
 def _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid: OutputGrid, gains, timings):
     to_mosaic = {p.index: p.to_mosaic for p in placed}
+    surface = {p.index: p.surface for p in placed if p.surface is not None}
+    heights: Dict[str, dict] = {}
+    for k, sp in surface.items():
+        if str(seg[k]) not in heights:
+            heights[str(seg[k])] = sp.heights.to_dict()
     inl: Dict[int, int] = {}
     conf: Dict[int, float] = {}
     res: Dict[int, List[float]] = {}
@@ -433,6 +469,7 @@ def _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid: Out
             "segment": int(seg[k]) if len(seg) else -1,
             "to_mosaic": to_mosaic[k].tolist() if k in to_mosaic else None,
             "to_ground": Wg[k].tolist() if k in Wg else None,
+            "pose": surface[k].pose.tolist() if k in surface else None,
             "inliers": inl.get(k, 0), "confidence": conf.get(k, 0.0),
             "residual_px": float(np.mean(res[k])) if k in res else None,
             "gain": float(gains[k]), "yaw_recorded": yaw_meta, "yaw_solved": yaw_solved,
@@ -449,5 +486,6 @@ def _report(cfg, survey, cam, frames, pairs, Wg, seg, reasons, placed, grid: Out
                    "inliers": p.inliers, "confidence": p.confidence, "removed_by_disparity": p.removed_by_disparity,
                    "off_plane": p.off_plane,
                    "residual_px": p.residual_px} for p in pairs],
+        "heights": heights,
         "timings_s": timings,
     }

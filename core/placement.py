@@ -15,8 +15,9 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import spsolve
 
-from . import transforms
+from . import terrain, transforms
 from .matching import PairMatch
 
 log = logging.getLogger(__name__)
@@ -39,6 +40,8 @@ class Placement:
     transforms: Dict[int, np.ndarray]
     pair_rms: Dict[tuple, float] = field(default_factory=dict)
     prior_residuals: Dict[int, np.ndarray] = field(default_factory=dict)
+    poses: Dict[int, np.ndarray] = field(default_factory=dict)  # [x, y, h, yaw, pitch, roll] (refine_poses)
+    heights: Optional[terrain.HeightField] = None  # ground surface the poses were solved over
 
 
 def flip(cx: float, cy: float) -> np.ndarray:
@@ -256,13 +259,51 @@ def pose_homography(q: np.ndarray, fx: float, fy: float, cx: float, cy: float) -
     return M @ Kinv
 
 
+@dataclass(frozen=True)
+class SurfaceProjection:
+    """Where ground point (x, y), at the height field's height, appears in one frame (undistorted
+    pixels): the mapping compositing and evaluation use when terrain is modelled."""
+
+    pose: np.ndarray  # [x, y, h, yaw, pitch, roll], same ground coordinates as `heights`
+    heights: terrain.HeightField
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+
+    def pixels(self, x: np.ndarray, y: np.ndarray):
+        q = self.pose
+        d = np.stack([x - q[0], y - q[1], self.heights.at(x, y) - q[2]], -1) @ _rotations(q[None])[0]
+        return self.fx * d[..., 0] / d[..., 2] + self.cx, self.fy * d[..., 1] / d[..., 2] + self.cy
+
+    def ground(self, uv: np.ndarray, iterations: int = 6) -> np.ndarray:
+        """Ground (x, y) seen at undistorted pixels `uv` (N, 2): the ray met with the height field."""
+        q = self.pose
+        r = np.c_[(uv[:, 0] - self.cx) / self.fx, (uv[:, 1] - self.cy) / self.fy, np.ones(len(uv))]
+        d = r @ _rotations(q[None])[0].T
+        a = d[:, :2] / -d[:, 2:3]
+        z = np.zeros(len(uv))
+        for _ in range(iterations):
+            xy = q[:2] + (q[2] - z)[:, None] * a
+            z = self.heights.at(xy[:, 0], xy[:, 1])
+        return q[:2] + (q[2] - z)[:, None] * a
+
+    def shifted(self, dx: float, dy: float) -> "SurfaceProjection":
+        q = self.pose.copy()
+        q[:2] += (dx, dy)
+        return SurfaceProjection(q, self.heights.shifted(dx, dy), self.fx, self.fy, self.cx, self.cy)
+
+
 def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
                  fx: float, fy: float, cx: float, cy: float, match_sigma_px: float = 1.0,
                  points_per_pair: int = 30, gauge: Optional[int] = None, tilt_sigma_deg: float = 3.0,
-                 iterations: int = 15, robust_scale: float = 2.0) -> Placement:
-    """Planar bundle adjustment: each frame a camera pose (x, y, height, yaw, pitch, roll) over the
-    ground plane, so small tilts are modelled instead of absorbed as drift. Starts from
-    similarity transforms `initial`; pair residuals in pixels; Gauss-Newton with IRLS weights."""
+                 iterations: int = 15, robust_scale: float = 2.0, terrain_cell: Optional[float] = None,
+                 curvature_sigma_m: float = 0.5) -> Placement:
+    """Bundle adjustment of camera poses (x, y, height, yaw, pitch, roll) over the ground, so small
+    tilts are modelled instead of absorbed as drift. Starts from similarity transforms `initial`;
+    pair residuals in pixels; Gauss-Newton with IRLS weights. The ground is the plane z = 0, then,
+    with `terrain_cell` (m), a grid of ground heights solved jointly with the poses (bilinear
+    between nodes, curvature-regularised, mean height 0): the rays of a match must meet on it."""
     frames = sorted(initial)
     col = {f: c for c, f in enumerate(frames)}
     nf, k = len(frames), 6
@@ -285,72 +326,103 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
         q[col[f]] = [centre[0], centre[1], s * f_mean, math.radians(heading), 0.0, 0.0]
     q_gauge = q[col[gauge]].copy() if gauge is not None else None
     tilt_sigma = math.radians(tilt_sigma_deg)
-
-    def ground(qa, idx, r):
-        R = _rotations(qa)[idx]
-        d = np.einsum("nij,nj->ni", R, r)
-        h = qa[idx, 2]
-        return qa[idx, :2] + (h / -d[:, 2])[:, None] * d[:, :2]
-
-    def pair_res(qi, qj):
-        gi, gj = ground(qi, CI, RI), ground(qj, CJ, RJ)
-        nrm = f_mean / (np.sqrt(qi[CI, 2] * qj[CJ, 2]) * match_sigma_px)
-        return (gi - gj) * nrm[:, None]
-
-    def prior_res(qa):
-        return (ground(qa, PR_C, PR_R) - PR_XY) / PR_S[:, None] if len(pr) else np.zeros((0, 2))
-
     m = len(RI)
     eps = np.array([1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6])
-    for _ in range(iterations):
-        r0 = pair_res(q, q)
-        wp = np.sqrt(1.0 / np.sqrt(1.0 + np.sum(r0 ** 2, 1) / robust_scale ** 2))
-        rows_l, cols_l, vals_l = [], [], []
-        for role, cidx in ((0, CI), (1, CJ)):
-            for p_ in range(k):
-                dq = np.zeros_like(q)
-                dq[:, p_] = eps[p_]
-                rp = pair_res(q + dq, q) if role == 0 else pair_res(q, q + dq)
-                d = (rp - r0) / eps[p_] * wp[:, None]
-                for comp in (0, 1):
-                    rows_l.append(np.arange(m) * 2 + comp)
-                    cols_l.append(cidx * k + p_)
-                    vals_l.append(d[:, comp])
-        J = sparse.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))),
-                              shape=(2 * m, k * nf))
-        r = (r0 * wp[:, None]).ravel()
-        blocks, rhs = [J], [r]
-        if len(pr):
-            g0 = prior_res(q)
-            wg = np.sqrt(1.0 / np.sqrt(1.0 + np.sum(g0 ** 2, 1) / robust_scale ** 2))
+
+    def slopes(qa, idx, r):
+        d = np.einsum("nij,nj->ni", _rotations(qa)[idx], r)
+        return d[:, :2] / -d[:, 2:3]
+
+    def ground(qa, idx, r, z):
+        return qa[idx, :2] + (qa[idx, 2] - z)[:, None] * slopes(qa, idx, r)
+
+    def solve(q, grid=None, zn=None, iterations=iterations):
+        """Gauss-Newton over poses (and the height nodes `zn` of `grid` when given)."""
+        n_par = k * nf + (grid.size if grid is not None else 0)
+        zn = zn if zn is not None else np.zeros(0)
+        for _ in range(iterations):
+            if grid is not None:
+                wi, ni = grid.weights(*ground(q, CI, RI, grid.sample(zn, *ground(q, CI, RI, 0.0).T)).T)
+                wpr, npr = grid.weights(*PR_XY.T)
+                z_pair, z_prior = np.sum(wi * zn[ni], 1), np.sum(wpr * zn[npr], 1)
+            else:
+                z_pair, z_prior = np.zeros(m), np.zeros(len(pr))
+
+            def pair_res(qi, qj):
+                nrm = f_mean / (np.sqrt(qi[CI, 2] * qj[CJ, 2]) * match_sigma_px)
+                return (ground(qi, CI, RI, z_pair) - ground(qj, CJ, RJ, z_pair)) * nrm[:, None]
+
+            def prior_res(qa):
+                return (ground(qa, PR_C, PR_R, z_prior) - PR_XY) / PR_S[:, None] if len(pr) else np.zeros((0, 2))
+
+            r0 = pair_res(q, q)
+            wp = np.sqrt(1.0 / np.sqrt(1.0 + np.sum(r0 ** 2, 1) / robust_scale ** 2))
             rows_l, cols_l, vals_l = [], [], []
-            for p_ in range(k):
-                dq = np.zeros_like(q)
-                dq[:, p_] = eps[p_]
-                d = (prior_res(q + dq) - g0) / eps[p_] * wg[:, None]
+            for role, cidx in ((0, CI), (1, CJ)):
+                for p_ in range(k):
+                    dq = np.zeros_like(q)
+                    dq[:, p_] = eps[p_]
+                    rp = pair_res(q + dq, q) if role == 0 else pair_res(q, q + dq)
+                    d = (rp - r0) / eps[p_] * wp[:, None]
+                    for comp in (0, 1):
+                        rows_l.append(np.arange(m) * 2 + comp)
+                        cols_l.append(cidx * k + p_)
+                        vals_l.append(d[:, comp])
+            if grid is not None:  # d r / d z_node = -(a_i - a_j) * nrm * bilinear weight
+                nrm = f_mean / (np.sqrt(q[CI, 2] * q[CJ, 2]) * match_sigma_px)
+                da = -(slopes(q, CI, RI) - slopes(q, CJ, RJ)) * (nrm * wp)[:, None]
                 for comp in (0, 1):
-                    rows_l.append(np.arange(len(pr)) * 2 + comp)
-                    cols_l.append(PR_C * k + p_)
-                    vals_l.append(d[:, comp])
-            blocks.append(sparse.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))),
-                                            shape=(2 * len(pr), k * nf)))
-            rhs.append((g0 * wg[:, None]).ravel())
-        tilt_rows = np.arange(2 * nf)
-        tilt_cols = (np.arange(nf)[:, None] * k + np.array([4, 5])).ravel()
-        blocks.append(sparse.csr_matrix((np.full(2 * nf, 1.0 / tilt_sigma), (tilt_rows, tilt_cols)), shape=(2 * nf, k * nf)))
-        rhs.append(q[:, 4:6].ravel() / tilt_sigma)
-        if gauge is not None:
-            g_cols = col[gauge] * k + np.arange(4)
-            blocks.append(sparse.csr_matrix((np.full(4, 1e3), (np.arange(4), g_cols)), shape=(4, k * nf)))
-            rhs.append((q[col[gauge], :4] - q_gauge[:4]) * 1e3)
-        A = sparse.vstack(blocks).tocsr()
-        b = np.concatenate(rhs)
-        N = (A.T @ A).toarray()
-        N[np.diag_indices_from(N)] *= 1.0 + 1e-6
-        step = np.linalg.solve(N, -(A.T @ b)).reshape(nf, k)
-        q = q + step
-        if np.abs(step[:, :3]).max() < 1e-4 and np.abs(step[:, 3:]).max() < 1e-7:
-            break
+                    for c_ in range(4):
+                        rows_l.append(np.arange(m) * 2 + comp)
+                        cols_l.append(k * nf + ni[:, c_])
+                        vals_l.append(da[:, comp] * wi[:, c_])
+            J = sparse.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))),
+                                  shape=(2 * m, n_par))
+            blocks, rhs = [J], [(r0 * wp[:, None]).ravel()]
+            if len(pr):
+                g0 = prior_res(q)
+                wg = np.sqrt(1.0 / np.sqrt(1.0 + np.sum(g0 ** 2, 1) / robust_scale ** 2))
+                rows_l, cols_l, vals_l = [], [], []
+                for p_ in range(k):
+                    dq = np.zeros_like(q)
+                    dq[:, p_] = eps[p_]
+                    d = (prior_res(q + dq) - g0) / eps[p_] * wg[:, None]
+                    for comp in (0, 1):
+                        rows_l.append(np.arange(len(pr)) * 2 + comp)
+                        cols_l.append(PR_C * k + p_)
+                        vals_l.append(d[:, comp])
+                blocks.append(sparse.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))),
+                                                shape=(2 * len(pr), n_par)))
+                rhs.append((g0 * wg[:, None]).ravel())
+            tilt_rows = np.arange(2 * nf)
+            tilt_cols = (np.arange(nf)[:, None] * k + np.array([4, 5])).ravel()
+            blocks.append(sparse.csr_matrix((np.full(2 * nf, 1.0 / tilt_sigma), (tilt_rows, tilt_cols)), shape=(2 * nf, n_par)))
+            rhs.append(q[:, 4:6].ravel() / tilt_sigma)
+            if gauge is not None:
+                g_cols = col[gauge] * k + np.arange(4)
+                blocks.append(sparse.csr_matrix((np.full(4, 1e3), (np.arange(4), g_cols)), shape=(4, n_par)))
+                rhs.append((q[col[gauge], :4] - q_gauge[:4]) * 1e3)
+            if grid is not None:
+                R = grid.regulariser(curvature_sigma_m)
+                blocks.append(sparse.hstack([sparse.csr_matrix((R.shape[0], k * nf)), R]).tocsr())
+                rhs.append(R @ zn)
+            A = sparse.vstack(blocks).tocsr()
+            N = (A.T @ A).tocsc()
+            N = N + sparse.diags(N.diagonal() * 1e-6 + 1e-12)
+            step = spsolve(N, -(A.T @ np.concatenate(rhs)))
+            q = q + step[:k * nf].reshape(nf, k)
+            zn = zn + step[k * nf:]
+            dq = step[:k * nf].reshape(nf, k)
+            if np.abs(dq[:, :3]).max() < 1e-3 and np.abs(dq[:, 3:]).max() < 1e-6 and np.abs(step[k * nf:]).max(initial=0.0) < 1e-3:
+                break
+        return q, zn, pair_res, prior_res
+
+    q, _, pair_res, prior_res = solve(q, iterations=5 if terrain_cell else iterations)  # a start for the terrain solve
+    heights = None
+    if terrain_cell:
+        grid = terrain.NodeGrid.covering(ground(q, CI, RI, 0.0), terrain_cell)
+        q, zn, pair_res, prior_res = solve(q, grid, np.zeros(grid.size))
+        heights = grid.field(zn)
     res = pair_res(q, q)
     pair_rms = {}
     for idx in np.unique(PAIR):
@@ -358,4 +430,5 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
         pair_rms[(pairs[idx].i, pairs[idx].j)] = float(np.sqrt(np.mean(np.sum(res[sel] ** 2, 1)))) * match_sigma_px
     prior = prior_res(q)
     out = {f: pose_homography(q[col[f]], fx, fy, cx, cy) for f in frames}
-    return Placement(out, pair_rms, {p.frame: prior[m_] * p.sigma for m_, p in enumerate(pr)})
+    return Placement(out, pair_rms, {p.frame: prior[m_] * p.sigma for m_, p in enumerate(pr)},
+                     {f: q[col[f]].copy() for f in frames}, heights)

@@ -270,10 +270,6 @@
             <translation>Construire l'orthomosaïque</translation>
         </message>
         <message>
-            <source>Builds a georeferenced orthomosaic from a folder of nadir drone photos: features (SIFT/ORB/AKAZE) matched over a window of n neighbours plus GPS-nearest frames of other lines, ratio test and RANSAC, depth-disparity filtering of off-plane matches, incremental placement refined by robust least squares with each GPS position weighted by its accuracy, seams, gain compensation and feathering. Frames that cannot be used are skipped with the reason in the log, the footprints layer and the report.</source>
-            <translation>Construit une orthomosaïque géoréférencée à partir d'un dossier de photos de drone au nadir : points caractéristiques (SIFT/ORB/AKAZE) appariés sur une fenêtre de n voisines et les images les plus proches par GPS des autres lignes, test du ratio et RANSAC, filtrage par disparité de profondeur des appariements hors du plan, placement incrémental affiné par moindres carrés robustes où chaque position GPS est pondérée par sa précision, lignes de raccord, compensation de gain et fondu. Les images inutilisables sont écartées, avec la raison dans le journal, la couche des emprises et le rapport.</translation>
-        </message>
-        <message>
             <source>Camera file (UAV Mosaic camera JSON, from the calibration algorithms). Empty: from EXIF.</source>
             <translation>Fichier caméra (JSON caméra UAV Mosaic, issu des algorithmes de calibration). Vide : d'après l'EXIF.</translation>
         </message>
@@ -480,6 +476,18 @@
         <message>
             <source>Maximum keypoints kept per frame, spread over the image (the strongest of each grid cell first).</source>
             <translation>Nombre maximal de points caractéristiques conservés par image, répartis sur l'image (les plus forts de chaque cellule de la grille d'abord).</translation>
+        </message>
+        <message>
+            <source>Builds a georeferenced orthomosaic from a folder of nadir drone photos: features (SIFT/ORB/AKAZE) matched over a window of n neighbours plus GPS-nearest frames of other lines, ratio test and RANSAC, depth-disparity filtering of off-plane matches, incremental placement refined by robust least squares with each GPS position weighted by its accuracy, a bundle adjustment of camera poses over a solved grid of ground heights (with a camera file), seams, gain compensation and feathering. Frames that cannot be used are skipped with the reason in the log, the footprints layer and the report.</source>
+            <translation>Construit une orthomosaïque géoréférencée à partir d'un dossier de photos de drone au nadir : points caractéristiques (SIFT/ORB/AKAZE) appariés sur une fenêtre de n voisines et les images les plus proches par GPS des autres lignes, test du ratio et RANSAC, filtrage par disparité de profondeur des appariements hors du plan, placement incrémental affiné par moindres carrés robustes où chaque position GPS est pondérée par sa précision, ajustement de faisceaux des poses des caméras sur une grille d'altitudes du sol résolue (avec un fichier de caméra), lignes de raccord, compensation de gain et fondu. Les images inutilisables sont écartées, avec la raison dans le journal, la couche des emprises et le rapport.</translation>
+        </message>
+        <message>
+            <source>Model terrain relief</source>
+            <translation>Modéliser le relief du terrain</translation>
+        </message>
+        <message>
+            <source>Solve a coarse grid of ground heights with the camera poses, so the matched rays meet on the ground surface rather than a plane, and composite through it (2.5-D orthorectification: removes the relief displacement of rolling terrain). Needs a calibrated camera (CAMERA file) and GPS or GCPs; otherwise the mosaic is planar.</source>
+            <translation>Résout une grille grossière d'altitudes du sol avec les poses des caméras, pour que les rayons appariés se rencontrent sur la surface du sol plutôt que sur un plan, et compose l'image à travers elle (orthorectification 2,5D : supprime le déplacement dû au relief d'un terrain ondulé). Nécessite une caméra étalonnée (fichier CAMERA) et un GPS ou des points d'appui ; sinon la mosaïque est plane.</translation>
         </message>
     </context>
     <context>

@@ -49,7 +49,7 @@ def mosaic_config(values: Dict[str, Any]) -> MosaicConfig:
     return MosaicConfig(
         images=values["INPUT"], output=values["OUTPUT"], camera_file=values.get("CAMERA") or None,
         gcp_file=values.get("GCPS") or None, global_refinement=values.get("GLOBAL_REFINEMENT", True),
-        estimate_tilt=values.get("ESTIMATE_TILT", True),
+        estimate_tilt=values.get("ESTIMATE_TILT", True), terrain=values.get("TERRAIN", True),
         method=FEATURES[values.get("FEATURES", 0)], model=MODELS[values.get("MODEL", 0)],
         use_gps=values.get("USE_GPS", True), crs=values.get("CRS") or None, cog=values.get("COG", False),
         footprints=values.get("FOOTPRINTS") or None, seams=values.get("SEAMS") or None,
@@ -68,6 +68,7 @@ class BuildOrthomosaic(UavAlgorithm):
         "(SIFT/ORB/AKAZE) matched over a window of n neighbours plus GPS-nearest frames of other "
         "lines, ratio test and RANSAC, depth-disparity filtering of off-plane matches, incremental "
         "placement refined by robust least squares with each GPS position weighted by its accuracy, "
+        "a bundle adjustment of camera poses over a solved grid of ground heights (with a camera file), "
         "seams, gain compensation and feathering. Frames that cannot be used are skipped with the "
         "reason in the log, the footprints layer and the report.",
         "INPUT": "Folder of photos (JPEG/TIFF/PNG) in flight order, with EXIF GPS and DJI XMP where available.",
@@ -83,6 +84,10 @@ class BuildOrthomosaic(UavAlgorithm):
         "incremental chain only, as a fast preview or for comparisons with paper 002.",
         "ESTIMATE_TILT": "Model each camera's small tilt (planar bundle adjustment of poses) after the "
         "similarity refinement.",
+        "TERRAIN": "Solve a coarse grid of ground heights with the camera poses, so the matched rays meet on "
+        "the ground surface rather than a plane, and composite through it (2.5-D orthorectification: removes "
+        "the relief displacement of rolling terrain). Needs a calibrated camera (CAMERA file) and GPS or GCPs; "
+        "otherwise the mosaic is planar.",
         "CRS": "Output CRS (projected). Empty: the UTM zone of the photos' GPS centroid.",
         "COG": "Write a Cloud-Optimized GeoTIFF.",
         "NEIGHBOURS": "Each frame is matched with the n frames before and after it (paper 000: n = 7).",
@@ -123,7 +128,8 @@ class BuildOrthomosaic(UavAlgorithm):
         self.addParameter(QgsProcessingParameterBoolean("USE_GPS", self.tr("Use GPS"), True))
         self.addParameter(QgsProcessingParameterFile("GCPS", self.tr("GCP observations"), optional=True,
                                                      fileFilter=self.tr("GCP files (*.txt *.points *.gpkg)")))
-        for key, label in (("GLOBAL_REFINEMENT", "Global refinement"), ("ESTIMATE_TILT", "Estimate camera tilt")):
+        for key, label in (("GLOBAL_REFINEMENT", "Global refinement"), ("ESTIMATE_TILT", "Estimate camera tilt"),
+                           ("TERRAIN", "Model terrain relief")):
             p = QgsProcessingParameterBoolean(key, self.tr(label), True)
             p.setFlags(p.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
             self.addParameter(p)
@@ -164,6 +170,7 @@ class BuildOrthomosaic(UavAlgorithm):
             "GCPS": self.parameterAsFile(parameters, "GCPS", context),
             "GLOBAL_REFINEMENT": self.parameterAsBoolean(parameters, "GLOBAL_REFINEMENT", context),
             "ESTIMATE_TILT": self.parameterAsBoolean(parameters, "ESTIMATE_TILT", context),
+            "TERRAIN": self.parameterAsBoolean(parameters, "TERRAIN", context),
             "CRS": crs.authid() or crs.toWkt() if crs.isValid() else None,
             "COG": self.parameterAsBoolean(parameters, "COG", context),
             "OUTPUT": self.parameterAsOutputLayer(parameters, "OUTPUT", context),
