@@ -9,6 +9,7 @@ Prints figures; asserts nothing. Each measured run is a child process so peak RS
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import subprocess
@@ -20,12 +21,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+@functools.lru_cache(maxsize=None)
 def _package_path() -> str:
-    link_dir = Path(tempfile.gettempdir()) / f"uavmosaic-bench-{os.getuid()}"
-    link_dir.mkdir(exist_ok=True)
-    link = link_dir / "uavmosaic"
-    if not link.exists():
-        link.symlink_to(ROOT)
+    """A fresh folder holding `uavmosaic` -> this checkout (a shared one could point at another)."""
+    link_dir = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-pkg-"))
+    (link_dir / "uavmosaic").symlink_to(ROOT, target_is_directory=True)
     return str(link_dir)
 
 

@@ -355,15 +355,22 @@ def flag_duplicates(gcps: GcpSet, tolerance_px: float = 1.0) -> GcpSet:
 def photo_to_mosaic(report: Mapping, file: str, uv) -> np.ndarray:
     """Carry distorted pixel observations (N, 2) of photo `file` into mosaic pixels.
 
-    Uses the orthomosaic report: undistort with its camera, then apply the frame's
-    `to_mosaic` homography (both pixel-centre convention). Raises InputError when the photo is
-    not in the report or was not placed.
+    Uses the orthomosaic report: undistort with its camera, then follow the frame's rays to
+    the solved ground surface when terrain was modelled, else apply its `to_mosaic` homography
+    (both pixel-centre convention). Raises InputError when the photo is not in the report or was
+    not placed.
     """
     from .camera import Camera
+    from .orthomosaic import report_surface
 
     frame = _report_frame(report, file)
     cam = Camera.from_dict(report["camera"], origin="orthomosaic report camera")
     und = cam.undistort_pixels(np.asarray(uv, float).reshape(-1, 2))
+    surface = report_surface(report, frame)
+    if surface is not None:
+        a = report["transform"]
+        xy = surface.ground(und)
+        return np.c_[(xy[:, 0] - a[2]) / a[0] - 0.5, (xy[:, 1] - a[5]) / a[4] - 0.5]
     H = np.asarray(frame["to_mosaic"], float).reshape(3, 3)
     p = np.c_[und, np.ones(len(und))] @ H.T
     return p[:, :2] / p[:, 2:3]
