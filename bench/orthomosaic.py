@@ -61,10 +61,10 @@ kw = json.loads(sys.argv[4]) if len(sys.argv) > 4 else {}
 t = time.perf_counter()
 r = build_orthomosaic(MosaicConfig(images=images, output=out, camera_file=flight + "/truth/camera.json", **kw))
 dt = time.perf_counter() - t
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before the evaluation's own arrays
 acc = evaluate_mosaic(r.report, flight)
 print(json.dumps({"seconds": dt, "placed": r.placed, "timings": r.timings,
-                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                  "relative_gsd": acc.relative_rmse_gsd, "absolute_m": acc.absolute_rmse_m,
+                  "peak_mb": peak, "relative_gsd": acc.relative_rmse_gsd, "absolute_m": acc.absolute_rmse_m,
                   "gps_only_m": acc.gps_only_rmse_m}))
 """
 
