@@ -189,7 +189,8 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
 
     def _match(i):
         index = build_index(feats[i], cfg.method) if len(feats[i].points) else None
-        out = [match_pair(i, j, feats[i], feats[j], mcfg, index, (ucam.cx, ucam.cy)) if index is not None else None for j in groups[i]]
+        out = [match_pair(i, j, feats[i], feats[j], mcfg, index, (ucam.cx, ucam.cy)) if index is not None else None
+               for j in groups[i]]
         cnt[0] += len(groups[i])
         mmon.progress(cnt[0] / max(1, len(pairs_idx)))
         return out
@@ -293,7 +294,7 @@ def _place(cfg, survey, cam, pairs, usable, reasons, gcps=None):
     relief = cfg.terrain and survey.georeferenced and cfg.camera_file is not None
     if cfg.terrain and not relief and survey.georeferenced:
         log.info("terrain not modelled: it needs a calibrated camera (CAMERA file); with EXIF intrinsics "
-                    "the unmodelled lens distortion would bend the ground into a dome, so the mosaic is planar")
+                 "the unmodelled lens distortion would bend the ground into a dome, so the mosaic is planar")
     segments = sorted((s for s in sizes if sizes[s] > 1), key=lambda s: -sizes[s])
     if not survey.georeferenced:
         if not segments:

@@ -272,6 +272,7 @@ class SurfaceProjection:
     cy: float
 
     def pixels(self, x: np.ndarray, y: np.ndarray):
+        """Undistorted pixel (u, v) of ground points (x, y) lifted to the surface."""
         q = self.pose
         d = np.stack([x - q[0], y - q[1], self.heights.at(x, y) - q[2]], -1) @ _rotations(q[None])[0]
         return self.fx * d[..., 0] / d[..., 2] + self.cx, self.fy * d[..., 1] / d[..., 2] + self.cy
