@@ -13,6 +13,9 @@ from . import disparity, transforms
 from .features import BINARY, Features
 
 
+FLANN_SEED = 7
+
+
 @dataclass(frozen=True)
 class MatchConfig:
     model: str = "similarity"
@@ -67,10 +70,12 @@ def _descriptors(f: Features, method: str) -> np.ndarray:
 
 def build_index(f: Features, method: str):
     """A matcher trained once on a frame's descriptors and reused for all its pairs: FLANN k-d
-    trees for float descriptors (SIFT), brute-force Hamming for binary ones."""
+    trees for float descriptors (SIFT), brute-force Hamming for binary ones. The k-d trees are
+    randomised from OpenCV's per-thread RNG; seeding it here makes every run match the same."""
     if method in BINARY:
         m = cv2.BFMatcher(cv2.NORM_HAMMING)
     else:
+        cv2.setRNGSeed(FLANN_SEED)
         m = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 32})
     m.add([_descriptors(f, method)])
     m.train()

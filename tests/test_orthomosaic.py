@@ -140,3 +140,15 @@ def test_gcps_alone_georeference_a_flight_without_gps(flight, tmp_path):
     assert acc.absolute_rmse_m < 1.0, acc
     report = json.loads(open(res.report).read())
     assert len(report["gcps"]) >= 20 and not any(g["flag"] for g in report["gcps"])
+
+
+def test_runs_are_reproducible_whatever_the_threads(mosaic, flight, tmp_path):
+    """FLANN's randomised trees are seeded per thread: one worker or two, the same placement."""
+    res = build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(tmp_path / "again.tif"),
+                                         camera_file=flight.camera_json, workers=2))
+    first, again = (json.loads(open(r.report).read()) for r in (mosaic, res))
+    assert [p["inliers"] for p in first["pairs"]] == [p["inliers"] for p in again["pairs"]]
+    for a, b in zip(first["frames"], again["frames"]):
+        assert a["placed"] == b["placed"]
+        if a["placed"]:
+            assert np.allclose(a["to_mosaic"], b["to_mosaic"], atol=1e-6)
