@@ -6,6 +6,7 @@ import pytest
 import rasterio
 
 from uavmosaic.core import simulate as sim
+from uavmosaic.core import transforms
 from uavmosaic.core.errors import InputError
 from uavmosaic.core.evaluate import evaluate_mosaic, raster_offset
 from uavmosaic.core.orthomosaic import MosaicConfig, build_orthomosaic
@@ -148,7 +149,9 @@ def test_runs_are_reproducible_whatever_the_threads(mosaic, flight, tmp_path):
                                          camera_file=flight.camera_json, workers=2))
     first, again = (json.loads(open(r.report).read()) for r in (mosaic, res))
     assert [p["inliers"] for p in first["pairs"]] == [p["inliers"] for p in again["pairs"]]
+    corners = np.array([[0.0, 0.0], [FLIGHT["width"], 0.0], [0.0, FLIGHT["height"]], [FLIGHT["width"], FLIGHT["height"]]])
     for a, b in zip(first["frames"], again["frames"]):
         assert a["placed"] == b["placed"]
-        if a["placed"]:
-            assert np.allclose(a["to_mosaic"], b["to_mosaic"], atol=1e-6)
+        if a["placed"]:  # the same to a hundredth of a pixel (threaded BLAS may reorder sums)
+            moved = transforms.apply(np.array(a["to_mosaic"]), corners) - transforms.apply(np.array(b["to_mosaic"]), corners)
+            assert np.abs(moved).max() < 0.01
