@@ -17,7 +17,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import cv2
 import numpy as np
 
-from .camera import FORMAT_NAME, Camera
+from .camera import FORMAT_NAME, Camera, read_json_object
 from .errors import FileFormatError, InputError
 from .fileio import atomic_path
 from .metadata import PhotoMeta, list_photos, read_photo_meta
@@ -609,7 +609,7 @@ def camera_from_opensfm(entry: Dict[str, float], origin: str = "cameras.json") -
 def load_opensfm(path: str | Path, key: Optional[str] = None) -> Camera:
     """One camera of an OpenSfM / ODM cameras.json (the only one, or `key`)."""
     path = Path(path)
-    data = _read_json(path)
+    data = read_json_object(path)
     if not data or not all(isinstance(v, dict) for v in data.values()):
         raise FileFormatError(f"{path}: not an OpenSfM/ODM cameras.json (expected {{name: camera}})")
     if key is None:
@@ -621,20 +621,6 @@ def load_opensfm(path: str | Path, key: Optional[str] = None) -> Camera:
     return camera_from_opensfm(data[key], origin=f"{path} [{key}]")
 
 
-def _read_json(path: Path) -> dict:
-    if not path.is_file():
-        raise InputError(f"camera file not found: {path}")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8-sig"))
-    except json.JSONDecodeError as exc:
-        raise FileFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
-    except UnicodeDecodeError:
-        raise FileFormatError(f"{path}: not a text file") from None
-    if not isinstance(data, dict):
-        raise FileFormatError(f"{path}: expected a JSON object")
-    return data
-
-
 def load_any_camera(path: str | Path) -> Camera:
     """A camera from our JSON, an OpenSfM/ODM cameras.json or an OpenCV FileStorage file."""
     path = Path(path)
@@ -642,7 +628,7 @@ def load_any_camera(path: str | Path) -> Camera:
         raise InputError(f"camera file not found: {path}")
     if path.suffix.lower() in (".yml", ".yaml", ".xml"):
         return load_opencv(path)
-    data = _read_json(path)
+    data = read_json_object(path)
     if data.get("format") == FORMAT_NAME:
         return Camera.from_dict(data, origin=str(path))
     if "camera_matrix" in data:

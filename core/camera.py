@@ -191,16 +191,23 @@ class Camera:
 
     @classmethod
     def load(cls, path: str | Path) -> "Camera":
-        path = Path(path)
-        if not path.is_file():
-            raise InputError(f"camera file not found: {path}")
-        try:
-            d = json.loads(path.read_text(encoding="utf-8-sig"))
-        except json.JSONDecodeError as exc:
-            raise FileFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
-        if not isinstance(d, dict):
-            raise FileFormatError(f"{path}: expected a JSON object")
-        return cls.from_dict(d, origin=str(path))
+        return cls.from_dict(read_json_object(path), origin=str(path))
+
+
+def read_json_object(path: str | Path) -> Dict[str, Any]:
+    """The JSON object in a camera file, with a clear error when it is missing or not one."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"camera file not found: {path}")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8-sig"))
+    except json.JSONDecodeError as exc:
+        raise FileFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except UnicodeDecodeError:
+        raise FileFormatError(f"{path}: not a text file") from None
+    if not isinstance(data, dict):
+        raise FileFormatError(f"{path}: expected a JSON object")
+    return data
 
 
 def rotation_nadir(yaw_deg: float, pitch_offset_deg: float = 0.0, roll_deg: float = 0.0) -> np.ndarray:

@@ -82,9 +82,9 @@ def evaluate_mosaic(report_path: str | Path, flight_dir: str | Path) -> Accuracy
     best = np.full(len(pix), np.inf)
     owner = np.full(len(pix), -1)
     local = np.zeros((len(frames_placed), len(pix), 2))
-    surfaces = [report_surface(report, f) for f in frames_placed]
+    surfaces = {f["file"]: report_surface(report, f) for f in frames_placed}
     for k, f in enumerate(frames_placed):
-        sp = surfaces[k]
+        sp = surfaces[f["file"]]
         uv = np.c_[sp.pixels(ground[:, 0], ground[:, 1])] if sp else transforms.apply(np.linalg.inv(H[f["file"]]), pix)
         local[k] = uv
         inside = (uv[:, 0] >= 0) & (uv[:, 1] >= 0) & (uv[:, 0] <= cam.width - 1) & (uv[:, 1] <= cam.height - 1)
@@ -122,26 +122,26 @@ def evaluate_mosaic(report_path: str | Path, flight_dir: str | Path) -> Accuracy
             if len(parts) < 6 or parts[5] not in frames:
                 continue
             raw = np.array([[float(parts[3]) - 0.5, float(parts[4]) - 0.5]])
-            xy = _frame_to_ground(report, frames[parts[5]], cam.undistort_pixels(raw))[0]
+            xy = _frame_to_ground(frames[parts[5]], surfaces[parts[5]], cam.undistort_pixels(raw))[0]
             cp_err.append(math.hypot(xy[0] - float(parts[0]), xy[1] - float(parts[1])))
     cp = float(np.sqrt(np.mean(np.square(cp_err)))) if cp_err else float("nan")
-    mus = [_frame_mu(report, truth, f, dsm, aff, mask) for f in frames_placed]
+    mus = [_frame_mu(truth, f, surfaces[f["file"]], dsm, aff, mask) for f in frames_placed]
     return Accuracy(len(P), abs_rmse, rel, rel / truth.frame_gsd, gps, cp, len(cp_err), truth.frame_gsd,
                     float(np.mean(mus)), float(np.min(mus)))
 
 
-def _frame_to_ground(report: dict, frame: dict, uv: np.ndarray) -> np.ndarray:
-    """Ground positions the mosaic gives undistorted pixels of a frame (terrain or plane)."""
-    sp = report_surface(report, frame)
-    return sp.ground(uv) if sp else transforms.apply(np.array(frame["to_ground"]), uv)
+def _frame_to_ground(frame: dict, surface, uv: np.ndarray) -> np.ndarray:
+    """Ground positions the mosaic gives undistorted pixels of a frame: through its terrain
+    `surface` (`report_surface`) when there is one, else its plane homography."""
+    return surface.ground(uv) if surface else transforms.apply(np.array(frame["to_ground"]), uv)
 
 
-def _frame_mu(report: dict, truth: Truth, frame: dict, dsm, aff, mask) -> float:
+def _frame_mu(truth: Truth, frame: dict, surface, dsm, aff, mask) -> float:
     """Paper 002's mu for one frame: its width, height and diagonals as placed vs on the ground."""
     cam = truth.camera
     w, h = cam.width - 1.0, cam.height - 1.0
     corners = np.array([[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]])
-    placed = _frame_to_ground(report, frame, corners)
+    placed = _frame_to_ground(frame, surface, corners)
     true, _ = _true_ground(truth, frame["file"], corners, dsm, ~aff, np.zeros_like(mask))
 
     def lengths(c):

@@ -9,7 +9,7 @@ from collections import OrderedDict, deque
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional, Sequence
+from typing import TYPE_CHECKING, Optional, Sequence
 
 import cv2
 import numpy as np
@@ -19,6 +19,9 @@ from .camera import Camera
 from .features import read_rgb
 from .fileio import atomic_path
 from .progress import Monitor, as_monitor
+
+if TYPE_CHECKING:
+    from .placement import SurfaceProjection
 
 log = logging.getLogger(__name__)
 
@@ -58,7 +61,7 @@ class PlacedFrame:
     path: str
     to_mosaic: np.ndarray
     gain: float = 1.0
-    surface: Optional[object] = None  # placement.SurfaceProjection
+    surface: Optional["SurfaceProjection"] = None
 
 
 def frame_outline(camera: Camera, samples: int = 8) -> np.ndarray:
