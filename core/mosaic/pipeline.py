@@ -66,7 +66,7 @@ def _pmap(fn, items, workers):
         return list(ex.map(fn, items))
 
 
-def _frames(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Camera]:
+def read_survey(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Camera]:
     """The survey (GPS dropped when not used, GCP observations read) and its camera."""
     survey = load_survey(cfg.images, cfg.max_tilt_deg, cfg.height_m, cfg.output_crs())
     if not cfg.use_gps:
@@ -78,7 +78,7 @@ def _frames(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Camera
     return survey, gcps, resolve_camera(first.meta, cfg.camera_file, cfg.hfov_deg)
 
 
-def _features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor):
+def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor):
     """Features of every usable frame; blurred frames (sharpness far below the survey median)
     become unusable. Returns the features by frame index, the usable flags and the skip reasons."""
     feats: List[Optional[Features]] = [None] * len(frames)
@@ -104,7 +104,7 @@ def _features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor)
     return feats, usable, reasons
 
 
-def _pairs(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], cam: Camera) -> List[Tuple[int, int]]:
+def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], cam: Camera) -> List[Tuple[int, int]]:
     """Candidate pairs: the sequence window, plus (with GPS) frames whose centres are close
     enough to overlap whatever the heading, and always the two nearest in sequence."""
     n = len(frames)
@@ -120,10 +120,10 @@ def _pairs(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], cam: Came
     return sorted(set(pairs_idx) | set(seq))
 
 
-def _matching(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[bool], cam: Camera,
+def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[bool], cam: Camera,
               mon: Monitor) -> List[PairMatch]:
     """Verified pairs: each frame's descriptor index built once and matched against its candidates."""
-    pairs_idx = _pairs(cfg, frames, usable, cam)
+    pairs_idx = pairs_to_match(cfg, frames, usable, cam)
     mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
     # a pair of tilted frames is related by a homography, not a similarity: verify it so, or the
     # perspective at its edges (~15 px at 15 deg) leaves only a narrow band of inliers
@@ -145,7 +145,7 @@ def _matching(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[bool],
     return [p for grp in _pmap(_match, sorted(groups), cfg.workers) for p in grp if p is not None]
 
 
-def _compositing(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: List[PairMatch], feats,
+def compose(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: List[PairMatch], feats,
                  sol: Solution, mon: Monitor) -> Composed:
     """Output grid at the GSD asked for (else the median frame GSD), gains, and the written mosaic."""
     frames, W, surface = survey.frames, sol.transforms, sol.surfaces
@@ -168,7 +168,7 @@ def _compositing(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: List[Pai
     return Composed(grid, Wg, placed, gains, labels, crs_wkt)
 
 
-def _layers(cfg: MosaicConfig, frames: List[Frame], sol: Solution, pairs: List[PairMatch], reasons: Dict[int, str],
+def write_layers(cfg: MosaicConfig, frames: List[Frame], sol: Solution, pairs: List[PairMatch], reasons: Dict[int, str],
             done: Composed) -> Tuple[Optional[str], Optional[str], Optional[str], Path]:
     """The companion layers asked for, and the confidence matrix (always)."""
     crs_wkt = done.crs_wkt
@@ -192,18 +192,18 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
         log.warning(message)
     timings: Dict[str, float] = {}
     t = time.perf_counter()
-    survey, gcps, cam = _frames(cfg)
+    survey, gcps, cam = read_survey(cfg)
     frames = survey.frames
     timings["frames"] = time.perf_counter() - t
     mon.step(0.02)
 
     t = time.perf_counter()
-    feats, usable, reasons = _features(cfg, frames, cam, mon.sub(0.02, 0.35))
+    feats, usable, reasons = extract_features(cfg, frames, cam, mon.sub(0.02, 0.35))
     mon.check()
     timings["features"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    pairs = _matching(cfg, frames, feats, usable, cam, mon.sub(0.35, 0.6))
+    pairs = match_frames(cfg, frames, feats, usable, cam, mon.sub(0.35, 0.6))
     feats = [f.without_descriptors() if f is not None else None for f in feats]
     mon.check()
     timings["matching"] = time.perf_counter() - t
@@ -221,11 +221,11 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     if sol.calibration is not None and sol.calibration.camera is not None and cfg.camera_out:
         camera_out = str(cam.save(cfg.camera_out))
     t = time.perf_counter()
-    done = _compositing(cfg, survey, cam, pairs, feats, sol, mon.sub(0.65, 0.95))
+    done = compose(cfg, survey, cam, pairs, feats, sol, mon.sub(0.65, 0.95))
     timings["compositing"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    fp, sm, dm, csv_path = _layers(cfg, frames, sol, pairs, reasons, done)
+    fp, sm, dm, csv_path = write_layers(cfg, frames, sol, pairs, reasons, done)
     timings["layers"] = time.perf_counter() - t
     report_path = Path(cfg.report) if cfg.report else Path(cfg.output).with_suffix(".json")
     report = run_report(cfg, survey, cam, pairs, done.ground, sol.segments, reasons, done.placed, done.grid,
