@@ -96,7 +96,8 @@ class _PoseProblem:
     """The fixed data of a pose solve: sampled matches (raw pixels DI/DJ of frames CI/CJ, and
     their rays through `camera`), position priors (frames PR_C, pixels PR_UV seen at PR_XY with
     sigma PR_S), height priors, the tilt prior of every frame (centre TILT, sigma TILT_S, radians),
-    control points of known height (GZ_XY at GZ_Z, sigma GZ_S) and settings."""
+    control points of known height (GZ_XY at GZ_Z, sigma GZ_S) and settings. `centred`: the priors
+    flagged PR_CENTRE hold the camera centre instead of their pixel's ground point."""
 
     camera: Camera
     DI: np.ndarray
@@ -123,6 +124,8 @@ class _PoseProblem:
     curvature_sigma_m: float
     gauge: Optional[int]
     q_gauge: Optional[np.ndarray]
+    PR_CENTRE: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    centred: bool = False
 
     def with_camera(self, camera: Camera) -> "_PoseProblem":
         """The same problem with every ray recomputed through `camera`."""
@@ -144,13 +147,22 @@ class _PoseProblem:
         nrm = self.pair_norm(qi, qj)
         return (_ground(qi, self.CI, self.RI, z) - _ground(qj, self.CJ, self.RJ, z)) * nrm[:, None]
 
+    def centred_priors(self) -> "_PoseProblem":
+        """The same problem with GPS held at the camera centres of frames with a recorded attitude."""
+        return replace(self, centred=True)
+
     def prior_res(self, q: np.ndarray, z) -> np.ndarray:
-        """Prior misfits in sigmas: where the prior's ray (the principal point for GPS) meets the ground.
-        (Holding GPS to the camera centre instead left Brighton Beach's real photos 1.5 m off, against
-        0.23 m: the tilt is then free to trade against position.)"""
+        """Prior misfits in sigmas: where the prior's ray (the principal point for GPS) meets the ground,
+        or, centred, the camera centre itself. GPS measures the centre, and a tilt t moves the principal
+        ray's ground point by h tan t (8.7 m at 1000 m for 0.5 deg); but with an unknown lens the tilt
+        trades against position, so the centre is held only once the lens is known (Brighton Beach's
+        real photos, EXIF lens, went 0.23 -> 1.5 m off when it always was)."""
         if not len(self.PR_C):
             return np.zeros((0, 2))
-        return (_ground(q, self.PR_C, self.PR_R, z) - self.PR_XY) / self.PR_S[:, None]
+        g = _ground(q, self.PR_C, self.PR_R, z)
+        if self.centred and self.PR_CENTRE.any():
+            g = np.where(self.PR_CENTRE[:, None], q[self.PR_C, :2], g)
+        return (g - self.PR_XY) / self.PR_S[:, None]
 
 
 def _tilt_table(frames: List[int], tilts: Optional[TiltPriors], tilt_sigma_deg: float) -> Tuple[np.ndarray, np.ndarray]:
@@ -162,7 +174,7 @@ def _tilt_table(frames: List[int], tilts: Optional[TiltPriors], tilt_sigma_deg: 
 
 def _problem(pairs, priors, frames, col, camera, heights, match_sigma_px, points_per_pair, robust_scale,
              tilt: Tuple[np.ndarray, np.ndarray], curvature_sigma_m, gauge, q,
-             ground=(np.zeros((0, 3)), 1.0)) -> _PoseProblem:
+             ground=(np.zeros((0, 3)), 1.0), centred: bool = False) -> _PoseProblem:
     DI, DJ, CI, CJ, _ = pair_samples(pairs, col, points_per_pair)
     pr = [p for p in priors if p.frame in col]
     hp = sorted((col[k], h, s) for k, (h, s) in (heights or {}).items() if k in col)
@@ -176,7 +188,8 @@ def _problem(pairs, priors, frames, col, camera, heights, match_sigma_px, points
                       np.asarray(ground[0], float).reshape(-1, 3)[:, :2], np.asarray(ground[0], float).reshape(-1, 3)[:, 2],
                       float(ground[1]),
                       curvature_sigma_m, col[gauge] if gauge is not None else None,
-                      q[col[gauge]].copy() if gauge is not None else None)
+                      q[col[gauge]].copy() if gauge is not None else None,
+                      np.array([p.centre for p in pr], bool), centred)
     return pb.with_camera(camera)
 
 
@@ -440,7 +453,7 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
                  robust_scale: float = 2.0, terrain_cell: Optional[float] = None, curvature_sigma_m: float = 0.5,
                  heights: Optional[HeightPriors] = None, lens: Optional[LensModel] = None,
                  tilts: Optional[TiltPriors] = None, ground_points: Optional[np.ndarray] = None,
-                 ground_sigma_m: float = 0.1) -> Tuple[Placement, Optional[Calibration]]:
+                 ground_sigma_m: float = 0.1, lens_known: bool = False) -> Tuple[Placement, Optional[Calibration]]:
     """Bundle adjustment of camera poses over the ground, so tilts are modelled instead of absorbed
     as drift. The pairs' pixels are raw pixels of `camera` (pass the distortion-free camera when
     they were undistorted already). Starts from similarity transforms `initial`; the ground is the
@@ -450,14 +463,17 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
     gives frames their own tilt prior (start and centre, e.g. the XMP gimbal attitude); the others
     start at nadir with a nadir prior of `tilt_sigma_deg`. `ground_points` (N, 3: x, y, z of control
     points, z in any datum) hold the solved ground's height differences between them, within
-    `ground_sigma_m`, when there are three or more."""
+    `ground_sigma_m`, when there are three or more. GPS priors flagged `centre` hold the camera
+    centres once the lens is known: from the start with `lens_known` (a camera file), else after
+    an accepted self-calibration."""
     frames = sorted(initial)
     col = {f: c for c, f in enumerate(frames)}
     tilt = _tilt_table(frames, tilts, tilt_sigma_deg)
     q = _initial_poses(initial, frames, math.sqrt(camera.fx * camera.fy), camera.cx, camera.cy, tilt[0])
     pb = _problem(pairs, priors, frames, col, camera, heights, match_sigma_px, points_per_pair, robust_scale,
                   tilt, curvature_sigma_m, gauge, q,
-                  (ground_points if ground_points is not None else np.zeros((0, 3)), ground_sigma_m))
+                  (ground_points if ground_points is not None else np.zeros((0, 3)), ground_sigma_m),
+                  lens_known and lens is None)
     state = _solve_poses(pb, q, 5 if (terrain_cell or lens) else iterations)  # a start for what follows
     calibration = None
     if lens is not None:
@@ -466,6 +482,10 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
         # would trade against the datum (a metre of mean ground height is 1 % of f at 100 m)
         lens = replace(lens, start=calibration.camera, free=tuple(n for n in calibration.model if n != "f")) \
             if calibration.camera else None
+        if calibration.camera is not None:
+            pb = pb.centred_priors()
+            if not terrain_cell:
+                state = _solve_poses(pb, state.q, iterations)
     if terrain_cell and calibration is not None and calibration.camera is None:
         log.warning("terrain not modelled: without a calibrated camera the unmodelled lens distortion would "
                     "bend the ground into a dome, so the mosaic is planar")

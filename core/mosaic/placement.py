@@ -24,13 +24,16 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class Prior:
-    """Position prior: frame pixel (u, v) lies at ground (x, y) with standard deviation sigma (m)."""
+    """Position prior: frame pixel (u, v) lies at ground (x, y) with standard deviation sigma (m).
+    A GPS prior of a frame with a recorded attitude also holds for the camera centre (`centre`):
+    the pose adjustment uses that once the lens is known."""
 
     frame: int
     uv: tuple
     xy: tuple
     sigma: float
     label: str = "gps"
+    centre: bool = False
 
 
 @dataclass

@@ -98,13 +98,15 @@ def _segments(survey: Survey, seg: np.ndarray, reasons: Dict[int, str]) -> List[
 def _priors(cfg: MosaicConfig, frames, members: List[int], cam: Camera,
             gcps: Optional[List[FrameGcp]]) -> List[placement.Prior]:
     """GPS positions (weighted by the RTK accuracy the photo states, else the configured sigma)
-    at the principal point, and GCP observations, of a segment's frames."""
+    at the principal point (at the camera centre too, for frames with a recorded attitude), and
+    GCP observations, of a segment's frames."""
     priors = []
     for k in members:
         f = frames[k]
         if f.xy is not None:
             sig = max(f.meta.rtk_std_lat or 0, f.meta.rtk_std_lon or 0) or cfg.gps_sigma_m
-            priors.append(placement.Prior(k, (cam.cx, cam.cy), tuple(f.xy), sig))
+            priors.append(placement.Prior(k, (cam.cx, cam.cy), tuple(f.xy), sig,
+                                          centre=f.meta.gimbal_pitch is not None))
     for k, uv, xy, name, role, _ in gcps or []:
         if k in members and role == "control":
             und = cam.undistort_pixels(np.array([uv]))[0]
@@ -168,7 +170,8 @@ def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens:
     sol, calibration = bundle.refine_poses(sub_pairs, priors, sol.transforms, cam, gauge=gauge, terrain_cell=cell,
                                            heights=heights, lens=lens.model,
                                            tilts=tilt_priors(cfg, frames, list(sol.transforms)),
-                                           ground_points=ground, ground_sigma_m=2.0 * cfg.gcp_sigma_m)
+                                           ground_points=ground, ground_sigma_m=2.0 * cfg.gcp_sigma_m,
+                                           lens_known=cfg.camera_file is not None)
     if lens.model is not None:
         lens.calibration, lens.model = calibration, None
         if calibration.camera is not None:
