@@ -1,0 +1,395 @@
+"""The live mosaic: a thin driver over the batch stages while photos arrive in a folder.
+
+Each new photo: features at the registration resolution (features.extract), matches against the recent
+and the GPS-near earlier frames (matching.build_index / match_pair), placement by chaining onto a placed
+neighbour (as placement.incremental), and the preview tile of its area (preview.Preview over
+composite.composite). Every `refine_every` placed frames the batch placement (solve.place_frames) refines
+all frames and the tiles of frames that moved are re-composited. A frame without a placed neighbour waits
+and is placed when a later frame links it. At the end (no photo for `idle_timeout_s`, or cancel) the batch
+stages run on the photos received, so the final mosaic, footprints and report are build_orthomosaic's."""
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import layers
+from . import placement
+from ..camera.model import Camera
+from ..camera.resolve import resolve_camera
+from ..errors import InputError, RegistrationError
+from ..geo import from_lonlat, utm_crs
+from ..io.watch import FolderWatcher
+from ..progress import Monitor, as_monitor
+from .config import MosaicConfig
+from .features import Features, extract
+from .frames import Frame, Survey, frame_reason, load_survey, off_nadir_deg, read_frame_meta
+from .matching import MatchConfig, PairMatch, build_index, match_pair
+from .pipeline import TILTED_DEG, MosaicResult, compose, extract_features, match_frames, write_layers
+from .preview import Preview
+from .report import run_report
+from .solve import anchor, gcp_observations, gcp_residuals, place_frames
+
+log = logging.getLogger(__name__)
+
+WAITING = "waiting for an overlapping neighbour"
+SEED_FRAMES = 3  # frames chained before the first anchoring to GPS (two close centres give a poor heading)
+
+
+@dataclass(frozen=True)
+class LiveConfig:
+    """A live run: the mosaic parameters, the preview VRT, when to stop and how often to refine."""
+
+    mosaic: MosaicConfig
+    preview: Optional[str] = None  # default <mosaic>_preview.vrt beside the mosaic
+    idle_timeout_s: float = 15.0
+    refine_every: int = 10
+    poll_s: float = 0.2
+    stable_s: float = 0.5
+    preview_factor: float = 2.0  # preview pixel = this many frame GSDs
+
+    def __post_init__(self) -> None:
+        for name, value, ok, want in (
+                ("IDLE_TIMEOUT", self.idle_timeout_s, self.idle_timeout_s > 0, "positive (seconds)"),
+                ("REFINE_EVERY", self.refine_every, self.refine_every >= 1, "at least 1 frame"),
+                ("poll interval", self.poll_s, self.poll_s > 0, "positive (seconds)"),
+                ("stable time", self.stable_s, self.stable_s >= 0, "0 or more seconds"),
+                ("preview factor", self.preview_factor, self.preview_factor >= 1, "1 or more")):
+            if not ok:
+                raise InputError(f"{name} must be {want}, got {value!r}")
+
+    @property
+    def preview_path(self) -> Path:
+        out = Path(self.mosaic.output)
+        return Path(self.preview) if self.preview else out.with_name(out.stem + "_preview.vrt")
+
+    @property
+    def preview_footprints(self) -> Path:
+        return self.preview_path.with_name(self.preview_path.stem + "_footprints.gpkg")
+
+
+@dataclass(frozen=True)
+class LiveStatus:
+    """What the run has done so far (for the progress text)."""
+
+    received: int
+    placed: int
+    waiting: int
+    skipped: int
+    refinements: int
+    last: str
+
+    def text(self) -> str:
+        return (f"{self.received} photos received: {self.placed} placed, {self.waiting} waiting, "
+                f"{self.skipped} skipped; {self.refinements} refinements (last: {self.last})")
+
+
+@dataclass
+class LiveState:
+    """Everything the loop knows; frame indices follow arrival order."""
+
+    frames: List[Frame] = field(default_factory=list)
+    feats: List[Optional[Features]] = field(default_factory=list)
+    reasons: Dict[int, str] = field(default_factory=dict)  # frames left out (read problems, blur)
+    pairs: List[PairMatch] = field(default_factory=list)
+    ground: Dict[int, np.ndarray] = field(default_factory=dict)  # placed frames, local ground transforms
+    camera: Optional[Camera] = None
+    crs: object = None
+    origin: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    main_size: Optional[Tuple[int, int]] = None
+    has_gps: bool = False
+    ignored: List[Tuple[str, str]] = field(default_factory=list)  # files the watcher left out
+    waited: Dict[str, int] = field(default_factory=dict)  # photo -> arrivals it waited before being placed
+    refinements: int = 0
+    since_refine: int = 0
+    preview: Optional[Preview] = None
+    latencies: List[float] = field(default_factory=list)
+
+    @property
+    def waiting(self) -> List[int]:
+        return [f.index for f in self.frames if f.index not in self.reasons and f.index not in self.ground]
+
+    def status(self, last: str) -> LiveStatus:
+        return LiveStatus(len(self.frames), len(self.ground), len(self.waiting),
+                          len(self.reasons) + len(self.ignored), self.refinements, last)
+
+    def shifted(self) -> Dict[int, np.ndarray]:
+        """Ground transforms in the CRS (local origin added)."""
+        shift = np.array([[1, 0, self.origin[0]], [0, 1, self.origin[1]], [0, 0, 1.0]])
+        return {k: shift @ W for k, W in self.ground.items()}
+
+
+@dataclass(frozen=True)
+class LiveResult:
+    """The final (batch) result plus what the live run did."""
+
+    mosaic: MosaicResult
+    preview: str
+    received: List[str]
+    ignored: List[Tuple[str, str]]
+    waited: Dict[str, int]
+    refinements: int
+    latencies: List[float]
+
+
+def _new_frame(cfg: MosaicConfig, state: LiveState, path: Path) -> Frame:
+    """The frame of an arrived photo; the first readable photo sets the image size, CRS and origin."""
+    meta, problem = read_frame_meta(path)
+    if not problem and state.main_size is None:
+        state.main_size = (meta.width, meta.height)
+        state.has_gps = meta.has_gps
+        if meta.has_gps and cfg.use_gps:
+            state.crs = cfg.output_crs() or utm_crs(meta.lon, meta.lat)
+            state.origin = np.array([float(v) for v in from_lonlat(state.crs, meta.lon, meta.lat)])
+    reason = problem or frame_reason(meta, state.main_size or (0, 0), state.has_gps, cfg.max_tilt_deg)
+    xy = None
+    if state.crs is not None and meta.has_gps:
+        xy = np.array([float(v) for v in from_lonlat(state.crs, meta.lon, meta.lat)]) - state.origin
+    h = cfg.height_m if cfg.height_m is not None else meta.relative_alt
+    if h is not None and h <= 0 and not reason:
+        reason = f"height above ground {h:.1f} m is not positive"
+    return Frame(len(state.frames), str(path), meta, xy, h, reason)
+
+
+def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
+    """Earlier usable frames to match frame k with: the last `neighbours` to arrive, plus the
+    `neighbours` nearest by GPS within overlap reach (other flight lines), as pairs_to_match."""
+    usable = [i for i in range(k) if i not in state.reasons]
+    recent = usable[-cfg.neighbours:]
+    f, cam = state.frames[k], state.camera
+    if f.xy is None or not f.height:
+        return recent
+    reach = 0.75 * f.height / cam.fx * 0.5 * (cam.width + cam.height)
+    near = sorted((float(np.hypot(*(state.frames[i].xy - f.xy))), i) for i in usable
+                  if i not in recent and state.frames[i].xy is not None)
+    return recent + [i for d, i in near[:cfg.neighbours] if d < reach]
+
+
+def _match_new(cfg: MosaicConfig, state: LiveState, k: int) -> int:
+    """Verified pairs of frame k with its candidates (index built once on frame k); how many."""
+    fk, cam = state.feats[k], state.camera
+    if not len(fk.points):
+        return 0
+    mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
+    tilted_cfg = replace(mcfg, verify_model="projective") if cfg.model == "similarity" else mcfg
+
+    def tilted(i: int) -> bool:
+        return (off_nadir_deg(state.frames[i].meta) or 0.0) > TILTED_DEG
+
+    index = build_index(fk, cfg.method)
+    found = [match_pair(k, i, fk, state.feats[i], tilted_cfg if tilted(k) or tilted(i) else mcfg, index,
+                        (cam.cx, cam.cy)) for i in _candidates(cfg, state, k)]
+    found = [p for p in found if p is not None]
+    state.pairs.extend(found)
+    return len(found)
+
+
+def _priors(cfg: MosaicConfig, state: LiveState, members) -> List[placement.Prior]:
+    cam = state.camera
+    return [placement.Prior(k, (cam.cx, cam.cy), tuple(state.frames[k].xy),
+                            max(state.frames[k].meta.rtk_std_lat or 0, state.frames[k].meta.rtk_std_lon or 0)
+                            or cfg.gps_sigma_m) for k in members if state.frames[k].xy is not None]
+
+
+def _seed(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
+    """First placement: the frames chained to frame k, anchored to their GPS positions once
+    SEED_FRAMES are linked (or in pixel space without GPS)."""
+    cam = state.camera
+    chain = placement.incremental(len(state.frames), state.pairs, k, placement.flip(cam.cx, cam.cy))
+    need = SEED_FRAMES if state.crs is not None else 2
+    if len(chain) < need:
+        return []
+    A = anchor(chain, _priors(cfg, state, chain), state.frames, cam)
+    if A is None:
+        return []
+    state.ground.update({i: A @ W for i, W in chain.items()})
+    return sorted(chain)
+
+
+def _chain_waiting(state: LiveState) -> List[int]:
+    """Waiting frames placed onto a placed neighbour (best confidence), repeated until none links."""
+    added: List[int] = []
+    progress = True
+    while progress:
+        progress = False
+        for k in state.waiting:
+            links = [p for p in state.pairs if (p.i == k and p.j in state.ground) or (p.j == k and p.i in state.ground)]
+            if not links:
+                continue
+            p = max(links, key=lambda q: q.confidence)
+            state.ground[k] = state.ground[p.i] @ p.transform if p.j == k else state.ground[p.j] @ np.linalg.inv(p.transform)
+            added.append(k)
+            progress = True
+    return added
+
+
+def _refine(lcfg: LiveConfig, state: LiveState) -> List[int]:
+    """The batch placement over all frames so far (similarity refinement, no tilt: fast enough to
+    repeat); returns the frames whose tiles must be re-composited. Frames it cannot place wait again."""
+    cfg = replace(lcfg.mosaic, estimate_tilt=False)
+    survey = Survey(state.frames, state.crs, state.origin)
+    usable = [f.index not in state.reasons for f in state.frames]
+    sol = place_frames(cfg, survey, state.camera, state.pairs, usable, dict(state.reasons))
+    if not sol.transforms:
+        return []
+    for k in set(state.ground) - set(sol.transforms):
+        state.ground.pop(k)
+        if state.preview is not None:
+            state.preview.drop(k)
+    state.ground.update(sol.transforms)
+    state.refinements += 1
+    state.since_refine = 0
+    log.info("live refinement %d: %d frames placed", state.refinements, len(state.ground))
+    return list(state.ground)
+
+
+def _update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int]) -> None:
+    """Tiles of frames `ks` (those that moved), and the preview footprints layer."""
+    ground = state.shifted()
+    if state.preview is None:
+        scales = [placement.local_scale_heading(W, state.camera.cx, state.camera.cy)[0] for W in ground.values()]
+        state.preview = Preview(lcfg.preview_path, state.camera, float(np.median(scales)) * lcfg.preview_factor,
+                                state.crs.to_wkt() if state.crs is not None else None)
+    todo = [k for k in ks if k in ground and state.preview.moved(k, ground[k])]
+    state.preview.update(todo, ground, {f.index: f.path for f in state.frames})
+    reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
+    layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
+                            state.pairs, state.preview.crs_wkt)
+
+
+def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
+    """Register one arrived photo (and the waiting frames it links); returns the frames placed."""
+    cfg = lcfg.mosaic
+    frame = _new_frame(cfg, state, path)
+    k = frame.index
+    state.frames.append(frame)
+    state.feats.append(None)
+    if not frame.usable:
+        state.reasons[k] = frame.skip_reason
+        log.warning("%s skipped: %s", frame.name, frame.skip_reason)
+        return []
+    if state.camera is None:
+        state.camera = resolve_camera(frame.meta, cfg.camera_file, cfg.hfov_deg)
+    state.feats[k] = extract(frame.path, state.camera, cfg.method, cfg.megapixels, cfg.max_keypoints)
+    _match_new(cfg, state, k)
+    before = set(state.waiting) - {k}
+    placed = _chain_waiting(state) if state.ground else _seed(cfg, state, k)
+    for i in placed:
+        if i in before:
+            state.waited[state.frames[i].name] = len(state.frames) - 1 - i
+    if not placed:
+        return []
+    state.since_refine += len(placed)
+    moved = placed
+    if state.since_refine >= lcfg.refine_every or state.refinements == 0:
+        moved = _refine(lcfg, state) or placed
+    _update_preview(lcfg, state, moved)
+    return placed
+
+
+def _read_survey(cfg: MosaicConfig, paths: Sequence[str]):
+    """pipeline.read_survey over the photos received (not the whole folder)."""
+    survey = load_survey(cfg.images, cfg.max_tilt_deg, cfg.height_m, cfg.output_crs(), paths=paths)
+    if not cfg.use_gps:
+        survey = Survey([replace(f, xy=None) for f in survey.frames], None, np.zeros(2))
+    gcps = None
+    if cfg.gcp_file:
+        survey, gcps = gcp_observations(cfg.gcp_file, survey)
+    first = next((f for f in survey.frames if f.usable), survey.frames[0])
+    return survey, gcps, resolve_camera(first.meta, cfg.camera_file, cfg.hfov_deg)
+
+
+def finish(cfg: MosaicConfig, paths: Sequence[str], monitor: Optional[Monitor] = None,
+           live: Optional[dict] = None) -> MosaicResult:
+    """The batch stages, in build_orthomosaic's order, on `paths`; `live` is added to the report."""
+    mon = as_monitor(monitor)
+    timings: Dict[str, float] = {}
+    t = time.perf_counter()
+    survey, gcps, cam = _read_survey(cfg, paths)
+    frames = survey.frames
+    feats, usable, reasons = extract_features(cfg, frames, cam, mon.sub(0.0, 0.3))
+    timings["features"] = time.perf_counter() - t
+    t = time.perf_counter()
+    pairs = match_frames(cfg, frames, feats, usable, cam, mon.sub(0.3, 0.55))
+    feats = [f.without_descriptors() if f is not None else None for f in feats]
+    timings["matching"] = time.perf_counter() - t
+    t = time.perf_counter()
+    sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
+    timings["placement"] = time.perf_counter() - t
+    if not sol.transforms:
+        raise RegistrationError(f"no photo received in {cfg.images} could be placed: " +
+                                "; ".join(f"{frames[k].name}: {r}" for k, r in sorted(reasons.items())[:5]))
+    cam = sol.camera
+    camera_out = str(cam.save(cfg.camera_out)) if (sol.calibration is not None and sol.calibration.camera
+                                                   is not None and cfg.camera_out) else None
+    t = time.perf_counter()
+    done = compose(cfg, survey, cam, pairs, feats, sol, mon.sub(0.6, 0.95))
+    timings["compositing"] = time.perf_counter() - t
+    fp, sm, dm, csv_path = write_layers(cfg, frames, sol, pairs, reasons, done)
+    report_path = Path(cfg.report) if cfg.report else Path(cfg.output).with_suffix(".json")
+    report = run_report(cfg, survey, cam, pairs, done.ground, sol.segments, reasons, done.placed, done.grid,
+                        done.gains, timings, gcp_residuals(gcps or [], sol.transforms, sol.surfaces, cam, frames),
+                        sol.calibration.to_dict() if sol.calibration is not None else None)
+    _write_report(report, report_path, live or {})
+    mon.progress(1.0)
+    n_placed = len(done.placed)
+    return MosaicResult(str(Path(cfg.output)), str(report_path), fp, sm, str(csv_path), dm, n_placed,
+                        len(frames) - n_placed, report.crs, done.grid.gsd, timings, cfg.dsm, camera_out)
+
+
+def _write_report(report, path: Path, live: dict) -> None:
+    """The batch report plus a 'live' section (files left out by the watcher, frames that waited)."""
+    import json
+
+    from ..fileio import atomic_path
+
+    doc = report.to_dict()
+    doc["live"] = live
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(doc, indent=1), encoding="utf-8")
+
+
+def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
+             on_update: Optional[Callable[[LiveStatus], None]] = None,
+             clock: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep) -> LiveResult:
+    """Watch the folder and grow the preview until no photo arrived for `idle_timeout_s` (or cancel),
+    then write the final mosaic, footprints and report by the batch stages on the photos received."""
+    mon = as_monitor(monitor)
+    cfg = lcfg.mosaic
+    for message in cfg.ignored_options():
+        log.warning(message)
+    watcher = FolderWatcher(Path(cfg.images), lcfg.stable_s)
+    state = LiveState()
+    last = clock()
+    while not mon.cancelled():
+        arrived = watcher.poll(clock())
+        state.ignored.extend((p.name, r) for p, r in arrived.skipped)
+        for path in arrived.photos:
+            t0 = clock()
+            add_photo(lcfg, state, path)
+            state.latencies.append(clock() - t0)
+            if on_update is not None:
+                on_update(state.status(path.name))
+            if mon.cancelled():
+                break
+        if arrived.photos or watcher.pending:
+            last = clock()
+        elif clock() - last >= lcfg.idle_timeout_s:
+            break
+        else:
+            sleep(lcfg.poll_s)
+    received = sorted((f.path for f in state.frames), key=lambda p: Path(p).name)
+    if not received:
+        raise InputError(f"no photo arrived in {cfg.images} within {lcfg.idle_timeout_s:g} s")
+    live = {"preview": str(lcfg.preview_path), "received": len(received), "refinements": state.refinements,
+            "ignored_files": [{"file": n, "reason": r} for n, r in state.ignored],
+            "waited": [{"file": n, "photos": w} for n, w in state.waited.items()]}
+    log.info("live run ends after %d photos (%d placed live, %d refinements): final mosaic by the batch stages",
+             len(received), len(state.ground), state.refinements)
+    result = finish(cfg, received, Monitor(mon.progress), live)
+    return LiveResult(result, str(lcfg.preview_path), [Path(p).name for p in received], state.ignored,
+                      state.waited, state.refinements, state.latencies)
