@@ -50,7 +50,8 @@ class LiveConfig:
     refine_every: int = 10
     poll_s: float = 0.2
     stable_s: float = 0.5
-    preview_factor: float = 2.0  # preview pixel = this many frame GSDs
+    preview_factor: float = 4.0  # preview pixel = this many frame GSDs (a 1600 x 1200 frame: a ~400 x 300 tile)
+    refresh_per_photo: int = 2  # tiles of frames moved by a refinement re-composited with each new photo
 
     def __post_init__(self) -> None:
         for name, value, ok, want in (
@@ -107,6 +108,7 @@ class LiveState:
     refinements: int = 0
     since_refine: int = 0
     preview: Optional[Preview] = None
+    stale: List[int] = field(default_factory=list)  # placed frames whose tiles a refinement left behind
     latencies: List[float] = field(default_factory=list)
 
     @property
@@ -227,15 +229,15 @@ def _chain_waiting(state: LiveState) -> List[int]:
     return added
 
 
-def _refine(lcfg: LiveConfig, state: LiveState) -> List[int]:
+def _refine(lcfg: LiveConfig, state: LiveState) -> None:
     """The batch placement over all frames so far (similarity refinement, no tilt: fast enough to
-    repeat); returns the frames whose tiles must be re-composited. Frames it cannot place wait again."""
+    repeat). Frames it cannot place wait again; the tiles of frames that moved become stale."""
     cfg = replace(lcfg.mosaic, estimate_tilt=False)
     survey = Survey(state.frames, state.crs, state.origin)
     usable = [f.index not in state.reasons for f in state.frames]
     sol = place_frames(cfg, survey, state.camera, state.pairs, usable, dict(state.reasons))
     if not sol.transforms:
-        return []
+        return
     for k in set(state.ground) - set(sol.transforms):
         state.ground.pop(k)
         if state.preview is not None:
@@ -243,18 +245,24 @@ def _refine(lcfg: LiveConfig, state: LiveState) -> List[int]:
     state.ground.update(sol.transforms)
     state.refinements += 1
     state.since_refine = 0
-    log.info("live refinement %d: %d frames placed", state.refinements, len(state.ground))
-    return list(state.ground)
+    if state.preview is not None:
+        ground = state.shifted()
+        state.stale = [k for k in sorted(ground) if state.preview.moved(k, ground[k])]
+    log.info("live refinement %d: %d frames placed, %d preview tiles to refresh", state.refinements,
+             len(state.ground), len(state.stale))
 
 
-def _update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int]) -> None:
-    """Tiles of frames `ks` (those that moved), and the preview footprints layer."""
+def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refresh: int) -> None:
+    """Tiles of frames `ks` plus up to `refresh` stale tiles (a refinement's moves are spread over the
+    next photos, so one photo's latency stays bounded), and the preview footprints layer."""
     ground = state.shifted()
     if state.preview is None:
         scales = [placement.local_scale_heading(W, state.camera.cx, state.camera.cy)[0] for W in ground.values()]
         state.preview = Preview(lcfg.preview_path, state.camera, float(np.median(scales)) * lcfg.preview_factor,
                                 state.crs.to_wkt() if state.crs is not None else None)
-    todo = [k for k in ks if k in ground and state.preview.moved(k, ground[k])]
+    state.stale = [k for k in state.stale if k in ground and k not in ks]
+    todo = [k for k in ks if k in ground and state.preview.moved(k, ground[k])] + state.stale[:refresh]
+    state.stale = state.stale[refresh:]
     state.preview.update(todo, ground, {f.index: f.path for f in state.frames})
     reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
     layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
@@ -284,10 +292,9 @@ def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
     if not placed:
         return []
     state.since_refine += len(placed)
-    moved = placed
     if state.since_refine >= lcfg.refine_every or state.refinements == 0:
-        moved = _refine(lcfg, state) or placed
-    _update_preview(lcfg, state, moved)
+        _refine(lcfg, state)
+    update_preview(lcfg, state, placed, lcfg.refresh_per_photo)
     return placed
 
 
@@ -380,6 +387,8 @@ def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
             last = clock()
         elif clock() - last >= lcfg.idle_timeout_s:
             break
+        elif state.stale:
+            update_preview(lcfg, state, [], lcfg.refresh_per_photo)
         else:
             sleep(lcfg.poll_s)
     received = sorted((f.path for f in state.frames), key=lambda p: Path(p).name)

@@ -1,0 +1,135 @@
+"""Live mosaic figures: latency of one photo into the preview, sustained photos/s, memory over a long run.
+
+    python bench/live.py                      # 2 x 12 frames of 1600x1200 at 0.6 MP, SIFT and ORB
+    python bench/live.py --memory 300         # RSS after every photo over a 300-photo run
+
+Latency is add_photo (features, matching, placement, preview tile and footprints) per photo, with the
+feature extraction alone beside it. Sustained rate: run_live on a folder filled at once (watcher
+included), photos over the time from start to the last preview update. The memory run feeds the
+simulated photos again and again in order (simulating 300 frames of this size takes ~4 s each), so every
+photo adds its features, pairs and tile as a new frame would.
+Prints figures; asserts nothing. Timings on a shared machine are noisy: compare figures of one run.
+"""
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _import_package():
+    link_dir = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-live-"))
+    (link_dir / "uavmosaic").symlink_to(ROOT, target_is_directory=True)
+    sys.path.insert(0, str(link_dir))
+
+
+def _rss_mb() -> float:
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def _flight(cache: Path, lines: int, per_line: int) -> Path:
+    from uavmosaic.core import simulation as sim
+
+    folder = cache / f"flight_{lines}x{per_line}"
+    if not (folder / "images").is_dir():
+        sim.run_simulation(sim.SimulationConfig(lines=lines, frames_per_line=per_line, buildings=20, seed=3,
+                                                water=False, terrain_relief_m=0.0), folder)
+    return folder / "images"
+
+
+def _pct(values, q) -> float:
+    import numpy as np
+
+    return float(np.percentile(values, q)) if values else float("nan")
+
+
+def latency(images: Path, method: str, out: Path) -> None:
+    from uavmosaic.core.mosaic import live
+    from uavmosaic.core.mosaic.config import MosaicConfig
+    from uavmosaic.core.mosaic.features import extract
+
+    cfg = MosaicConfig(images=str(images), output=str(out / f"{method}.tif"), method=method, workers=1)
+    lcfg = live.LiveConfig(cfg, refine_every=10)
+    state = live.LiveState()
+    total, feat = [], []
+    for p in sorted(images.iterdir()):
+        t = time.perf_counter()
+        live.add_photo(lcfg, state, p)
+        total.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        extract(str(p), state.camera, method, cfg.megapixels, cfg.max_keypoints)
+        feat.append(time.perf_counter() - t)
+    steady = total[3:]  # after the seed
+    print(f"{method}: {len(total)} photos, placed {len(state.ground)}, refinements {state.refinements}; "
+          f"per photo into the preview median {_pct(steady, 50):.3f} s, p90 {_pct(steady, 90):.3f} s, "
+          f"max {max(steady):.3f} s; features alone median {_pct(feat, 50):.3f} s "
+          f"(ratio preview/features {_pct(steady, 50) / _pct(feat, 50):.2f})")
+
+
+def sustained(images: Path, method: str, out: Path) -> None:
+    from uavmosaic.core.mosaic import live
+    from uavmosaic.core.mosaic.config import MosaicConfig
+
+    inbox = out / f"inbox_{method}"
+    shutil.rmtree(inbox, ignore_errors=True)
+    shutil.copytree(images, inbox)
+    cfg = MosaicConfig(images=str(inbox), output=str(out / f"sustained_{method}.tif"), method=method, workers=2)
+    stamps = []
+    t0 = time.perf_counter()
+    res = live.run_live(live.LiveConfig(cfg, idle_timeout_s=1.0, stable_s=0.05, poll_s=0.05),
+                        on_update=lambda s: stamps.append(time.perf_counter()))
+    t_end = time.perf_counter()
+    n = len(stamps)
+    print(f"{method}: sustained {n / (stamps[-1] - t0):.2f} photos/s over {n} photos (watcher + preview); "
+          f"final batch stages {t_end - stamps[-1] - 1.0:.1f} s; placed {res.mosaic.placed}, skipped {res.mosaic.skipped}")
+
+
+def memory(images: Path, count: int, method: str, out: Path) -> None:
+    from uavmosaic.core.mosaic import live
+    from uavmosaic.core.mosaic.config import MosaicConfig
+
+    photos = sorted(images.iterdir())
+    cfg = MosaicConfig(images=str(images), output=str(out / "memory.tif"), method=method, workers=1)
+    lcfg = live.LiveConfig(cfg, refine_every=10)
+    state = live.LiveState()
+    rss = []
+    for i in range(count):
+        live.add_photo(lcfg, state, photos[i % len(photos)])
+        rss.append(_rss_mb())
+        if (i + 1) % 50 == 0:
+            print(f"  {i + 1} photos: RSS {rss[-1]:.0f} MB")
+    print(f"memory over {count} photos ({method}): RSS after 20 {rss[min(19, count - 1)]:.0f} MB, "
+          f"after {count} {rss[-1]:.0f} MB, growth {(rss[-1] - rss[min(19, count - 1)]) / max(1, count - 20):.2f} MB/photo")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--lines", type=int, default=2)
+    ap.add_argument("--per-line", type=int, default=12)
+    ap.add_argument("--methods", nargs="+", default=["sift", "orb"])
+    ap.add_argument("--memory", type=int, default=0, help="photos of the memory run (0: none)")
+    ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-live"))
+    args = ap.parse_args()
+    _import_package()
+    cache = Path(args.cache)
+    cache.mkdir(parents=True, exist_ok=True)
+    images = _flight(cache, args.lines, args.per_line)
+    out = Path(tempfile.mkdtemp(prefix="live-out-", dir=cache))
+    for method in args.methods:
+        latency(images, method, out)
+        sustained(images, method, out)
+    if args.memory:
+        memory(images, args.memory, args.methods[-1], out)
+    shutil.rmtree(out, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
