@@ -1310,7 +1310,7 @@
             <translation>Points d'appui exclus</translation>
         </message>
         <message>
-            <location filename="../processing/algorithms/georeference_with_gcps.py" line="153" />
+            <location filename="../processing/algorithms/georeference_with_gcps.py" line="157" />
             <source>GCPs</source>
             <translation>Points d'appui</translation>
         </message>
@@ -1491,7 +1491,7 @@
             <translation>Transformation : similitude (2 points ou plus), affine (3+), projective (4+), polynôme du 2e ordre (6+) ou spline de plaque mince (3+, passe exactement par les points).</translation>
         </message>
         <message>
-            <location filename="../processing/algorithms/georeference_with_gcps.py" line="124" />
+            <location filename="../processing/algorithms/georeference_with_gcps.py" line="127" />
             <source>No GCPs: give a GCP file (GCPS) or a GCP point layer (GCP_LAYER)</source>
             <translation>Aucun point d'appui : donnez un fichier de points d'appui (GCPS) ou une couche de points d'appui (GCP_LAYER)</translation>
         </message>
@@ -1641,6 +1641,468 @@
         <message>
             <source>Pixel size of the naive mosaic in metres; 0 uses the photos' median GSD.</source>
             <translation>Taille de pixel de la mosaïque naïve en mètres ; 0 utilise la résolution au sol médiane des photos.</translation>
+        </message>
+    </context>
+    <context>
+        <name>LiveMosaic</name>
+        <message>
+            <source>Live preview</source>
+            <translation>Aperçu en direct</translation>
+        </message>
+        <message>
+            <source>GDAL VRT files (*.vrt)</source>
+            <translation>Fichiers VRT GDAL (*.vrt)</translation>
+        </message>
+        <message>
+            <source>End after no photo for (seconds)</source>
+            <translation>Terminer après aucune photo pendant (secondes)</translation>
+        </message>
+        <message>
+            <source>Refine every (frames)</source>
+            <translation>Affiner toutes les (images)</translation>
+        </message>
+        <message>
+            <location filename="../processing/algorithms/live_mosaic.py" line="68" />
+            <source>{} photos received: {} placed, {} waiting for a neighbour, {} skipped; last {}</source>
+            <translation>{} photos reçues : {} placées, {} en attente d&apos;une voisine, {} écartées ; dernière {}</translation>
+        </message>
+        <message>
+            <location filename="../processing/algorithms/live_mosaic.py" line="79" />
+            <source>Watching {} for photos; preview {}</source>
+            <translation>Surveillance de {} pour les photos ; aperçu {}</translation>
+        </message>
+        <message>
+            <location filename="../processing/algorithms/live_mosaic.py" line="88" />
+            <source>{} photos received, {} files left out, {} refinements during the flight</source>
+            <translation>{} photos reçues, {} fichiers écartés, {} affinages pendant le vol</translation>
+        </message>
+        <message>
+            <source>AKAZE</source>
+            <translation>AKAZE</translation>
+        </message>
+        <message>
+            <source>Accuracy of the GCP observations in metres (their weight against GPS and matches).</source>
+            <translation>Précision des observations de points d&apos;appui en mètres (leur poids face au GPS et aux appariements).</translation>
+        </message>
+        <message>
+            <source>All files (*.*)</source>
+            <translation>Tous les fichiers (*.*)</translation>
+        </message>
+        <message>
+            <source>Anchor the mosaic with the photos' GPS; off: GCPs only, or a mosaic in pixel space without CRS.</source>
+            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d&apos;appui seuls, ou mosaïque en espace pixel sans SCR.</translation>
+        </message>
+        <message>
+            <source>Blending</source>
+            <translation>Fondu</translation>
+        </message>
+        <message>
+            <source>Blending across seams: feather (default, linear mix over the feathering width) or multiband (Laplacian pyramid: exposure and vignetting steps fade over a wide band, detail stays sharp; slower, and 0.02 m less accurate in the bench town).</source>
+            <translation>Fondu aux raccords : feather (par défaut, mélange linéaire sur la largeur de fondu) ou multibande (pyramide laplacienne : les sauts d&apos;exposition et de vignetage s&apos;estompent sur une large bande, les détails restent nets ; plus lent, et 0,02 m moins précis dans la ville du banc d&apos;essai).</translation>
+        </message>
+        <message>
+            <source>Camera file</source>
+            <translation>Fichier caméra</translation>
+        </message>
+        <message>
+            <source>Camera file (UAV Mosaic camera JSON, from the calibration algorithms). Empty: from EXIF.</source>
+            <translation>Fichier caméra (JSON caméra UAV Mosaic, issu des algorithmes de calibration). Vide : d&apos;après l&apos;EXIF.</translation>
+        </message>
+        <message>
+            <source>Cloud-Optimized GeoTIFF</source>
+            <translation>GeoTIFF optimisé pour le cloud (COG)</translation>
+        </message>
+        <message>
+            <source>Confidence matrix</source>
+            <translation>Matrice de confiance</translation>
+        </message>
+        <message>
+            <source>Depth-disparity filter: matches whose residual after a first fit exceeds this are removed as off-plane features (roofs, walls) before refitting, and matches explained as parallax of raised objects no longer count against a pair's confidence; empty: 3 x the median residual of the first fit (between 1 px and the RANSAC threshold); 0: off.</source>
+            <translation>Filtre de disparité en profondeur : les appariements dont le résidu après un premier ajustement dépasse cette valeur sont retirés comme éléments hors du plan (toits, murs) avant le nouvel ajustement, et les appariements expliqués par la parallaxe d&apos;objets surélevés ne comptent plus contre la confiance d&apos;une paire ; vide : 3 fois le résidu médian du premier ajustement (entre 1 px et le seuil RANSAC) ; 0 : désactivé.</translation>
+        </message>
+        <message>
+            <source>Disparity filter threshold (working px; 0 = off, empty = automatic)</source>
+            <translation>Seuil du filtre de disparité (px de travail ; 0 = désactivé, vide = automatique)</translation>
+        </message>
+        <message>
+            <source>Disparity map</source>
+            <translation>Carte de disparité</translation>
+        </message>
+        <message>
+            <source>Each frame is matched with the n frames before and after it (n = 7 in “A Robust Integrated Approach for Near Real-Time Seamless Orthomosaic Generation Using Off-the-Shelf UAVs”).</source>
+            <translation>Chaque image est appariée aux n images qui la précèdent et la suivent (n = 7 dans « A Robust Integrated Approach for Near Real-Time Seamless Orthomosaic Generation Using Off-the-Shelf UAVs »).</translation>
+        </message>
+        <message>
+            <source>Estimate camera tilt</source>
+            <translation>Estimer l&apos;inclinaison de la caméra</translation>
+        </message>
+        <message>
+            <source>Feature detector: SIFT (default, most robust), ORB (fastest) or AKAZE (not in OpenCV 5 wheels; choosing a detector this Python lacks stops with a message saying so).</source>
+            <translation>Détecteur de points caractéristiques : SIFT (par défaut, le plus robuste), ORB (le plus rapide) ou AKAZE (absent des paquets OpenCV 5 ; choisir un détecteur absent de ce Python arrête le traitement avec un message qui le dit).</translation>
+        </message>
+        <message>
+            <source>Features</source>
+            <translation>Points caractéristiques</translation>
+        </message>
+        <message>
+            <source>Field holding the GCP name (observations of one GCP in several photos share it).</source>
+            <translation>Champ contenant le nom du point d&apos;appui (les observations d&apos;un même point dans plusieurs photos le partagent).</translation>
+        </message>
+        <message>
+            <source>Field holding the role: control (used in the solve) or check (held out, its residual measures the accuracy); empty or missing: every point is a control point.</source>
+            <translation>Champ contenant le rôle : control (utilisé dans la résolution) ou check (tenu à l&apos;écart, son résidu mesure la précision) ; vide ou absent : tous les points sont des points d&apos;appui.</translation>
+        </message>
+        <message>
+            <source>Field naming the photo each observation is made in (empty: the raster itself).</source>
+            <translation>Champ nommant la photo dans laquelle chaque observation est faite (vide : le raster lui-même).</translation>
+        </message>
+        <message>
+            <source>Flying height above ground in metres, overriding the XMP RelativeAltitude.</source>
+            <translation>Hauteur de vol au-dessus du sol en mètres, remplaçant le RelativeAltitude XMP.</translation>
+        </message>
+        <message>
+            <source>Folder the photos arrive in (JPEG/TIFF/PNG, with EXIF GPS and DJI XMP where available). Photos already there are taken first, in name order.</source>
+            <translation>Dossier où arrivent les photos (JPEG/TIFF/PNG, avec GPS EXIF et XMP DJI quand ils existent). Les photos déjà présentes sont prises d&apos;abord, dans l&apos;ordre des noms.</translation>
+        </message>
+        <message>
+            <source>Frame footprints</source>
+            <translation>Emprises des images</translation>
+        </message>
+        <message>
+            <source>Frame footprints (GeoPackage, Shapefile or GeoJSON, by the extension): file, placed, reason, inliers, confidence, residual. Empty: &lt;mosaic&gt;_footprints.gpkg beside the mosaic.</source>
+            <translation>Emprises des images (GeoPackage, Shapefile ou GeoJSON, selon l&apos;extension) : fichier, placée, raison, inliers, confiance, résidu. Vide : &lt;mosaïque&gt;_footprints.gpkg à côté de la mosaïque.</translation>
+        </message>
+        <message>
+            <source>Frames placed</source>
+            <translation>Images placées</translation>
+        </message>
+        <message>
+            <source>Frames skipped</source>
+            <translation>Images écartées</translation>
+        </message>
+        <message>
+            <source>Frames whose optical axis (XMP gimbal pitch and roll) is tilted more than this from nadir are skipped as oblique. Tilted frames below it (kites, poles, banking wings) are modelled: the XMP attitude starts each pose and centres its tilt prior.</source>
+            <translation>Les images dont l&apos;axe optique (tangage et roulis de la nacelle dans le XMP) s&apos;écarte de plus de cette valeur du nadir sont écartées comme obliques. En deçà, les images inclinées (cerf-volant, perche, ailes en virage) sont modélisées : l&apos;attitude XMP sert de départ à chaque pose et de centre à son a priori d&apos;inclinaison.</translation>
+        </message>
+        <message>
+            <source>GCP accuracy (m)</source>
+            <translation>Précision des points d&apos;appui (m)</translation>
+        </message>
+        <message>
+            <source>GCP files (*.txt *.points *.gpkg)</source>
+            <translation>Fichiers de points d&apos;appui (*.txt *.points *.gpkg)</translation>
+        </message>
+        <message>
+            <source>GCP name field</source>
+            <translation>Champ du nom de point d&apos;appui</translation>
+        </message>
+        <message>
+            <source>GCP observations</source>
+            <translation>Observations de points d&apos;appui</translation>
+        </message>
+        <message>
+            <source>GCP point layer</source>
+            <translation>Couche de points d&apos;appui</translation>
+        </message>
+        <message>
+            <source>GCP point layer of the project or any layer of a GeoPackage, Shapefile or GeoJSON: map points as geometry (in the layer's CRS), photo name, pixel x/y (pixel-centre convention: (0, 0) is the centre of the top-left pixel) and role in the fields picked below; selected features only when asked. When both this layer and the GCP file are given, the layer is used and the file ignored (with a warning).</source>
+            <translation>Couche de points d&apos;appui du projet ou n&apos;importe quelle couche d&apos;un GeoPackage, Shapefile ou GeoJSON : points carte comme géométrie (dans le SCR de la couche), nom de photo, pixel x/y (convention du centre de pixel : (0, 0) est le centre du pixel en haut à gauche) et rôle dans les champs choisis ci-dessous ; entités sélectionnées seulement si demandé. Quand cette couche et le fichier de points d&apos;appui sont donnés tous deux, la couche est utilisée et le fichier ignoré (avec un avertissement).</translation>
+        </message>
+        <message>
+            <source>GPS accuracy when the photos do not state it (m)</source>
+            <translation>Précision GPS quand les photos ne l&apos;indiquent pas (m)</translation>
+        </message>
+        <message>
+            <source>Global refinement</source>
+            <translation>Affinage global</translation>
+        </message>
+        <message>
+            <source>Grows an orthomosaic while the photos arrive in a folder (a drone's downlink, a card reader): each photo, once its size has been stable for half a second, gets its features, is matched with the recent and the GPS-near earlier frames, placed, and composited into a preview QGIS can show during the flight; every REFINE_EVERY placed frames all frames are refined together and the preview tiles of frames that moved are redrawn. Temporary names (*.part, *.tmp), hidden files, non-photos and duplicates are left out, and undecodable photos skipped, each with the reason in the log and the report; a photo without an overlapping neighbour yet waits for a later one. When no photo has arrived for IDLE_TIMEOUT seconds, or on cancel, the final mosaic, footprints and report are written by the same stages as Build orthomosaic on the photos received.</source>
+            <translation>Fait grandir une orthomosaïque pendant que les photos arrivent dans un dossier (liaison descendante d&apos;un drone, lecteur de cartes) : chaque photo, dès que sa taille est stable depuis une demi-seconde, reçoit ses points caractéristiques, est appariée avec les images récentes et les images antérieures proches par GPS, placée, et composée dans un aperçu que QGIS peut afficher pendant le vol ; toutes les REFINE_EVERY images placées, toutes les images sont affinées ensemble et les tuiles d&apos;aperçu des images déplacées sont redessinées. Les noms temporaires (*.part, *.tmp), les fichiers cachés, les non-photos et les doublons sont écartés, et les photos non décodables ignorées, chacun avec la raison dans le journal et le rapport ; une photo sans voisine recouvrante attend une photo ultérieure. Quand aucune photo n&apos;est arrivée pendant IDLE_TIMEOUT secondes, ou à l&apos;annulation, la mosaïque finale, les emprises et le rapport sont écrits par les mêmes étapes que Construire l&apos;orthomosaïque sur les photos reçues.</translation>
+        </message>
+        <message>
+            <source>Height above ground (m; instead of XMP RelativeAltitude)</source>
+            <translation>Hauteur au-dessus du sol (m ; au lieu du RelativeAltitude XMP)</translation>
+        </message>
+        <message>
+            <source>Horizontal field of view (degrees; instead of EXIF)</source>
+            <translation>Champ de vision horizontal (degrés ; au lieu de l&apos;EXIF)</translation>
+        </message>
+        <message>
+            <source>Horizontal field of view in degrees, used when no camera file is given.</source>
+            <translation>Champ de vision horizontal en degrés, utilisé sans fichier caméra.</translation>
+        </message>
+        <message>
+            <source>JSON files (*.json)</source>
+            <translation>Fichiers JSON (*.json)</translation>
+        </message>
+        <message>
+            <source>Keypoints per frame (cap)</source>
+            <translation>Points caractéristiques par image (plafond)</translation>
+        </message>
+        <message>
+            <source>Live orthomosaic (photos arriving)</source>
+            <translation>Orthomosaïque en direct (photos en arrivée)</translation>
+        </message>
+        <message>
+            <source>Lowe ratio test threshold</source>
+            <translation>Seuil du test du ratio de Lowe</translation>
+        </message>
+        <message>
+            <source>Lowe ratio test: best match distance must be below this fraction of the second best.</source>
+            <translation>Test du ratio de Lowe : la distance du meilleur appariement doit être inférieure à cette fraction de celle du deuxième.</translation>
+        </message>
+        <message>
+            <source>Maximum keypoints kept per frame, spread over the image (the strongest of each grid cell first).</source>
+            <translation>Nombre maximal de points caractéristiques conservés par image, répartis sur l&apos;image (les plus forts de chaque cellule de la grille d&apos;abord).</translation>
+        </message>
+        <message>
+            <source>Maximum off-nadir gimbal tilt (degrees)</source>
+            <translation>Inclinaison maximale de la nacelle hors nadir (degrés)</translation>
+        </message>
+        <message>
+            <source>Model each camera's small tilt (planar bundle adjustment of poses) after the similarity refinement. Needs GLOBAL_REFINEMENT and the similarity model; off: TERRAIN is ignored.</source>
+            <translation>Modéliser la légère inclinaison de chaque caméra (ajustement de faisceaux plan des poses) après l&apos;affinage en similitude. Nécessite GLOBAL_REFINEMENT et le modèle en similitude ; désactivé : TERRAIN est ignoré.</translation>
+        </message>
+        <message>
+            <source>Model terrain relief</source>
+            <translation>Modéliser le relief du terrain</translation>
+        </message>
+        <message>
+            <source>Number of frames placed in the mosaic.</source>
+            <translation>Nombre d&apos;images placées dans la mosaïque.</translation>
+        </message>
+        <message>
+            <source>Number of frames skipped (see the report for reasons).</source>
+            <translation>Nombre d&apos;images écartées (voir le rapport pour les raisons).</translation>
+        </message>
+        <message>
+            <source>Numeric field holding the pixel column (pixel-centre convention).</source>
+            <translation>Champ numérique contenant la colonne pixel (convention du centre de pixel).</translation>
+        </message>
+        <message>
+            <source>Numeric field holding the pixel row (pixel-centre convention).</source>
+            <translation>Champ numérique contenant la ligne pixel (convention du centre de pixel).</translation>
+        </message>
+        <message>
+            <source>ORB</source>
+            <translation>ORB</translation>
+        </message>
+        <message>
+            <source>Optional GCPs observed in the photos (ODM gcp_list.txt with an optional 8th column 'check', or a point layer file naming the photo in the fields image, pixel_x, pixel_y, name, role): weighted constraints of the refinement, so a flight without GPS comes out georeferenced; checkpoints are held out and their residuals reported. A GCP point layer, with fields picked, can be given instead; the layer wins when both are given.</source>
+            <translation>Points d&apos;appui facultatifs observés dans les photos (gcp_list.txt d&apos;ODM avec une 8e colonne facultative « check », ou fichier de couche de points nommant la photo dans les champs image, pixel_x, pixel_y, name, role) : contraintes pondérées de l&apos;affinage, de sorte qu&apos;un vol sans GPS ressort géoréférencé ; les points de contrôle sont tenus à l&apos;écart et leurs résidus rapportés. Une couche de points d&apos;appui, avec ses champs choisis, peut être donnée à la place ; la couche l&apos;emporte quand les deux sont donnés.</translation>
+        </message>
+        <message>
+            <source>Optional GeoTIFF of the solved ground surface (metres above the solve's reference plane) at the seam resolution, in the mosaic's CRS, nodata outside the covered area. Without TERRAIN (or where it could not be solved) it holds the reference plane (0 m).</source>
+            <translation>GeoTIFF facultatif de la surface du sol résolue (mètres au-dessus du plan de référence de la résolution) à la résolution des raccords, dans le SCR de la mosaïque, sans donnée hors de la zone couverte. Sans TERRAIN (ou là où il n&apos;a pu être résolu) il contient le plan de référence (0 m).</translation>
+        </message>
+        <message>
+            <source>Optional camera file (UAV Mosaic JSON) of the self-calibrated camera, for later runs or the undistortion; written only when self-calibration succeeded.</source>
+            <translation>Fichier de caméra facultatif (JSON UAV Mosaic) de la caméra auto-étalonnée, pour des traitements ultérieurs ou la correction de distorsion ; écrit seulement si l&apos;auto-étalonnage a réussi.</translation>
+        </message>
+        <message>
+            <source>Optional false-colour disparity map (R = dx, G = |d|, B = dy) as GeoTIFF.</source>
+            <translation>Carte de disparité facultative en fausses couleurs (R = dx, V = |d|, B = dy), en GeoTIFF.</translation>
+        </message>
+        <message>
+            <source>Orthomosaic</source>
+            <translation>Orthomosaïque</translation>
+        </message>
+        <message>
+            <source>Orthomosaic GeoTIFF (RGB + alpha, tiled, compressed, with overviews).</source>
+            <translation>GeoTIFF de l&apos;orthomosaïque (RVB + alpha, tuilé, compressé, avec aperçus).</translation>
+        </message>
+        <message>
+            <source>Output CRS</source>
+            <translation>SCR de sortie</translation>
+        </message>
+        <message>
+            <source>Output CRS (projected). Empty: the UTM zone of the photos' GPS centroid.</source>
+            <translation>SCR de sortie (projeté). Vide : la zone UTM du centroïde GPS des photos.</translation>
+        </message>
+        <message>
+            <source>Output ground sampling distance (m; default: median frame GSD)</source>
+            <translation>Résolution au sol de sortie (m ; par défaut : résolution médiane des images)</translation>
+        </message>
+        <message>
+            <source>Output pixel size in metres; empty: the median frame GSD.</source>
+            <translation>Taille de pixel de sortie en mètres ; vide : la résolution au sol médiane des images.</translation>
+        </message>
+        <message>
+            <source>Pairwise confidence matrix (CSV) written beside the mosaic.</source>
+            <translation>Matrice de confiance des paires (CSV) écrite à côté de la mosaïque.</translation>
+        </message>
+        <message>
+            <source>Pairwise transform model: similarity keeps distances over long strips (“Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs”), affine adds shear, projective models tilt but drifts. Only similarity is refined globally: with affine or projective the frames are chained only, and GLOBAL_REFINEMENT, ESTIMATE_TILT and TERRAIN are ignored (with a warning).</source>
+            <translation>Modèle de transformation par paire : la similitude conserve les distances sur de longues bandes (« Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs »), l&apos;affine ajoute le cisaillement, la projective modélise l&apos;inclinaison mais dérive. Seule la similitude est affinée globalement : en affine ou projective les images sont seulement chaînées, et GLOBAL_REFINEMENT, ESTIMATE_TILT et TERRAIN sont ignorés (avec un avertissement).</translation>
+        </message>
+        <message>
+            <source>Photo name field</source>
+            <translation>Champ du nom de photo</translation>
+        </message>
+        <message>
+            <source>Photos folder</source>
+            <translation>Dossier de photos</translation>
+        </message>
+        <message>
+            <source>Pixel x field</source>
+            <translation>Champ pixel x</translation>
+        </message>
+        <message>
+            <source>Pixel y field</source>
+            <translation>Champ pixel y</translation>
+        </message>
+        <message>
+            <source>Preview raster (GDAL VRT of one GeoTIFF tile per frame, in the mosaic's CRS, at 4 times the frame GSD), rewritten after every update; its frame footprints are beside it as &lt;preview&gt;_footprints.gpkg. Empty: &lt;mosaic&gt;_preview.vrt beside the mosaic.</source>
+            <translation>Raster d&apos;aperçu (VRT GDAL d&apos;une tuile GeoTIFF par image, dans le SCR de la mosaïque, à 4 fois le GSD des images), réécrit après chaque mise à jour ; les emprises de ses images sont à côté, en &lt;preview&gt;_footprints.gpkg. Vide : &lt;mosaic&gt;_preview.vrt à côté de la mosaïque.</translation>
+        </message>
+        <message>
+            <source>Quality report</source>
+            <translation>Rapport de qualité</translation>
+        </message>
+        <message>
+            <source>Quality report (HTML, written next to the mosaic as name_report.html, shown in the Results Viewer): overview, frames placed and skipped with reasons, overlap map, GPS against solved positions, residual histogram, GCP table, camera, GSD, area and timings.</source>
+            <translation>Rapport de qualité (HTML, écrit à côté de la mosaïque sous le nom nom_report.html, affiché dans la visionneuse de résultats) : aperçu, images placées et écartées avec leurs raisons, carte du recouvrement, positions GPS face aux positions résolues, histogramme des résidus, tableau des points d&apos;appui, caméra, GSD, surface et durées.</translation>
+        </message>
+        <message>
+            <source>RANSAC inlier threshold in pixels at the registration resolution.</source>
+            <translation>Seuil des inliers RANSAC en pixels à la résolution de recalage.</translation>
+        </message>
+        <message>
+            <source>RANSAC threshold (working-resolution pixels)</source>
+            <translation>Seuil RANSAC (pixels à la résolution de travail)</translation>
+        </message>
+        <message>
+            <source>Refine all frames together by robust least squares (default; similarity model only); off: the incremental chain only, as a fast preview or to compare with the purely incremental mosaics of “Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs”, and ESTIMATE_TILT and TERRAIN are ignored.</source>
+            <translation>Affiner toutes les images ensemble par moindres carrés robustes (par défaut ; modèle en similitude seulement) ; désactivé : la seule chaîne incrémentale, comme aperçu rapide ou pour comparer avec les mosaïques purement incrémentales de « Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs », et ESTIMATE_TILT et TERRAIN sont ignorés.</translation>
+        </message>
+        <message>
+            <source>Refine the placement of all frames together (the global least-squares refinement of Build orthomosaic, without tilt) every this many newly placed frames.</source>
+            <translation>Affine le placement de toutes les images ensemble (l&apos;affinage global par moindres carrés de Construire l&apos;orthomosaïque, sans inclinaison) toutes les fois que ce nombre de nouvelles images est placé.</translation>
+        </message>
+        <message>
+            <source>Registration resolution (megapixels)</source>
+            <translation>Résolution de recalage (mégapixels)</translation>
+        </message>
+        <message>
+            <source>Registration resolution; features are found at this size (0.6 MP as OpenCV's stitcher).</source>
+            <translation>Résolution de recalage ; les points caractéristiques sont cherchés à cette taille (0,6 MP comme l&apos;assembleur d&apos;OpenCV).</translation>
+        </message>
+        <message>
+            <source>Report</source>
+            <translation>Rapport</translation>
+        </message>
+        <message>
+            <source>Role field (control / check)</source>
+            <translation>Champ du rôle (control / check)</translation>
+        </message>
+        <message>
+            <source>Run report (JSON): per-frame transforms and figures, pairs, timings. Empty: &lt;mosaic&gt;.json beside the mosaic.</source>
+            <translation>Rapport d&apos;exécution (JSON) : transformations et chiffres par image, paires, durées. Vide : &lt;mosaïque&gt;.json à côté de la mosaïque.</translation>
+        </message>
+        <message>
+            <source>SIFT</source>
+            <translation>SIFT</translation>
+        </message>
+        <message>
+            <source>Seam feathering width (pixels)</source>
+            <translation>Largeur du fondu aux raccords (pixels)</translation>
+        </message>
+        <message>
+            <source>Seam lines</source>
+            <translation>Lignes de raccord</translation>
+        </message>
+        <message>
+            <source>Seam lines between frames (GeoPackage).</source>
+            <translation>Lignes de raccord entre les images (GeoPackage).</translation>
+        </message>
+        <message>
+            <source>Seam lines method</source>
+            <translation>Méthode des lignes de raccord</translation>
+        </message>
+        <message>
+            <source>Self-calibrate the lens</source>
+            <translation>Auto-étalonner l&apos;objectif</translation>
+        </message>
+        <message>
+            <source>Sequence neighbours matched (n)</source>
+            <translation>Voisines de séquence appariées (n)</translation>
+        </message>
+        <message>
+            <source>Solve a coarse grid of ground heights with the camera poses, so the matched rays meet on the ground surface rather than a plane, and composite through it (2.5-D orthorectification: removes the relief displacement of rolling terrain). Needs ESTIMATE_TILT (so GLOBAL_REFINEMENT and the similarity model too), a calibrated camera (a CAMERA file or a successful SELF_CALIBRATION) and GPS or GCPs; otherwise the mosaic is planar and a warning says which is missing.</source>
+            <translation>Résout une grille grossière d&apos;altitudes du sol avec les poses des caméras, pour que les rayons appariés se rencontrent sur la surface du sol plutôt que sur un plan, et compose l&apos;image à travers elle (orthorectification 2,5D : supprime le déplacement dû au relief d&apos;un terrain ondulé). Nécessite ESTIMATE_TILT (donc aussi GLOBAL_REFINEMENT et le modèle en similitude), une caméra étalonnée (un fichier CAMERA ou une SELF_CALIBRATION réussie) et un GPS ou des points d&apos;appui ; sinon la mosaïque est plane et un avertissement dit ce qui manque.</translation>
+        </message>
+        <message>
+            <source>Solved camera file</source>
+            <translation>Fichier de la caméra résolue</translation>
+        </message>
+        <message>
+            <source>Standard deviation of GPS positions used to weight them, unless the XMP states RTK accuracy.</source>
+            <translation>Écart type des positions GPS servant à les pondérer, sauf si le XMP indique une précision RTK.</translation>
+        </message>
+        <message>
+            <source>Surface heights (DSM)</source>
+            <translation>Hauteurs de la surface (MNS)</translation>
+        </message>
+        <message>
+            <source>The run ends when no photo has arrived for this many seconds; the final mosaic is then written.</source>
+            <translation>L&apos;exécution se termine quand aucune photo n&apos;est arrivée pendant ce nombre de secondes ; la mosaïque finale est alors écrite.</translation>
+        </message>
+        <message>
+            <source>Transform model</source>
+            <translation>Modèle de transformation</translation>
+        </message>
+        <message>
+            <source>Use GPS</source>
+            <translation>Utiliser le GPS</translation>
+        </message>
+        <message>
+            <source>Where seams run: voronoi (default) gives each pixel to the nearest frame centre (fastest, most accurate, cuts through buildings); graphcut and dp (dynamic programming) move each seam, near the middle between two camera nadirs, onto the path where the two frames agree in colour, and keep raised objects (where the frames disagree, or the solved surface stands above the ground) whole in the frame whose nadir is nearest, so they lean least.</source>
+            <translation>Tracé des raccords : voronoi (par défaut) donne chaque pixel à l&apos;image dont le centre est le plus proche (le plus rapide et le plus précis, coupe les bâtiments) ; graphcut et dp (programmation dynamique) déplacent chaque raccord, près du milieu entre deux nadirs de caméra, sur le chemin où les deux images concordent en couleur, et gardent les objets en relief (où les images divergent, ou la surface résolue dépasse le sol) entiers dans l&apos;image dont le nadir est le plus proche, là où ils penchent le moins.</translation>
+        </message>
+        <message>
+            <source>Width of the blending band across seams, in output pixels (multiband: the width of its coarsest band).</source>
+            <translation>Largeur de la bande de fondu de part et d&apos;autre des raccords, en pixels de sortie (multibande : la largeur de sa bande la plus grossière).</translation>
+        </message>
+        <message>
+            <source>Without a camera file, solve the lens in the pose bundle adjustment: focal length, principal point and radial distortion k1, k2 (and k3, p1, p2 when they cut the residuals by 5 %), starting from the EXIF camera, held within about 10 % of its focal length; the recorded heights (XMP RelativeAltitude or HEIGHT) fix the scale. Falls back to the EXIF camera, with the reason in the log and the report, when the solve does not lower the residuals or is poorly determined. Needs ESTIMATE_TILT (so GLOBAL_REFINEMENT and the similarity model too).</source>
+            <translation>Sans fichier de caméra, résout l&apos;objectif dans l&apos;ajustement de faisceaux des poses : focale, point principal et distorsion radiale k1, k2 (et k3, p1, p2 quand ils réduisent les résidus de 5 %), à partir de la caméra EXIF, tenue à environ 10 % de sa focale ; les hauteurs enregistrées (XMP RelativeAltitude ou HEIGHT) fixent l&apos;échelle. Revient à la caméra EXIF, avec la raison dans le journal et le rapport, quand la résolution ne réduit pas les résidus ou est mal déterminée. Nécessite ESTIMATE_TILT (donc aussi GLOBAL_REFINEMENT et le modèle en similitude).</translation>
+        </message>
+        <message>
+            <source>Write a Cloud-Optimized GeoTIFF.</source>
+            <translation>Écrire un GeoTIFF optimisé pour le cloud (COG).</translation>
+        </message>
+        <message>
+            <source>affine</source>
+            <translation>affine</translation>
+        </message>
+        <message>
+            <source>dp</source>
+            <translation>dp</translation>
+        </message>
+        <message>
+            <source>feather</source>
+            <translation>feather</translation>
+        </message>
+        <message>
+            <source>graphcut</source>
+            <translation>graphcut</translation>
+        </message>
+        <message>
+            <source>multiband</source>
+            <translation>multibande</translation>
+        </message>
+        <message>
+            <source>projective</source>
+            <translation>projective</translation>
+        </message>
+        <message>
+            <source>similarity</source>
+            <translation>similitude</translation>
+        </message>
+        <message>
+            <source>voronoi</source>
+            <translation>voronoi</translation>
         </message>
     </context>
     <context>
