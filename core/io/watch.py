@@ -62,10 +62,11 @@ class FolderWatcher:
             raise InputError(f"photo folder not found: {self.folder}")
 
     def poll(self, now: Optional[float] = None) -> Arrivals:
-        """Files that have become complete since the last poll, in name order."""
+        """Files that have become complete since the last poll, in arrival (modification time) order."""
         now = time.monotonic() if now is None else now
         photos: List[Path] = []
         skipped: List[Tuple[Path, str]] = []
+        stable: List[Tuple[int, str, Path]] = []
         for path in sorted(self.folder.iterdir()):
             if is_temporary(path) or not path.is_file():
                 continue
@@ -89,6 +90,8 @@ class FolderWatcher:
                 continue
             del self._pending[path.name]
             self._done[path.name] = key
+            stable.append((st.st_mtime_ns, path.name, path))
+        for _, _, path in sorted(stable):  # in arrival order: the first of two copies is the original
             reason = self._reason(path)
             if reason:
                 skipped.append((path, reason))
