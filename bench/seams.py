@@ -1,5 +1,7 @@
 """Seams and blending on a simulated town (buildings up to 25 % of the 80 m flying height), measured on
-the written raster: share of raised objects crossed by a seam, median colour step across seams,
+the written raster: share of raised objects a seam cuts or doubles as the frames see them (leaning
+roof and walls; `footpr.`: the share a seam through the ground footprint gives), the colour step
+across seams against its floor at non-seam positions (evaluate.seam_colour_difference),
 photometric unevenness and relative error against the truth orthophoto, compositing time; and peak memory as the survey grows.
 
     python bench/seams.py                       # voronoi+feather+frame gains (before) vs the others
@@ -34,7 +36,8 @@ res = {"placed": r.placed, "compositing_s": r.timings["compositing"], "peak_mb":
 if len(sys.argv) < 7:
     c = seam_crossing(r.seams, fl)
     acc = raster_accuracy(out, fl + "/truth/orthophoto.tif")
-    res.update(raised=c.raised, crossed=c.crossed, colour=seam_colour_difference(out, r.seams),
+    step = seam_colour_difference(out, r.seams)
+    res.update(raised=c.raised, crossed=c.crossed, footprint=c.footprint_crossed, colour=step.seam, floor=step.control,
                relative_m=acc.relative_rmse_m, absolute_m=acc.absolute_rmse_m,
                uneven=photometric_unevenness(out, fl + "/truth/orthophoto.tif"))
 print(json.dumps(res))
@@ -104,15 +107,16 @@ def main() -> None:
                       flush=True)
         return
     d = flight(cache, 3, 10, "_seams_town", **TOWN)
-    print(f"{'seams':>9} {'blend':>9} {'gains':>8} {'raised':>6} {'crossed':>7} {'share':>6} {'colour':>6} "
-          f"{'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13}")
+    print(f"{'seams':>9} {'blend':>9} {'gains':>8} {'raised':>6} {'crossed':>7} {'share':>6} {'footpr.':>7} "
+          f"{'step':>5} {'floor':>5} {'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13}")
     for seams, blend, gains in METHODS:
         r = _child(RUN, str(d), str(d / f"seams_{seams}_{blend}_{gains}.tif"), seams, blend, gains)
         if "error" in r:
             print(f"{seams:>9} {blend:>9} {gains:>8} failed: {r['error']}")
             continue
         print(f"{seams:>9} {blend:>9} {gains:>8} {r['raised']:>6} {r['crossed']:>7} "
-              f"{r['crossed'] / max(1, r['raised']):>6.2f} {r['colour']:>6.1f} {r['uneven']:>8.1f} "
+              f"{r['crossed'] / max(1, r['raised']):>6.2f} {r['footprint'] / max(1, r['raised']):>7.2f} "
+              f"{r['colour']:>5.1f} {r['floor']:>5.1f} {r['uneven']:>8.1f} "
               f"{r['relative_m']:>6.3f} {r['absolute_m']:>6.2f} {r['compositing_s']:>13.1f}", flush=True)
     if a.png:
         picture(d, str(d / "seams_voronoi_feather_frame.tif"), str(d / "seams_graphcut_multiband_channels.tif"), a.png)

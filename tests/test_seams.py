@@ -1,14 +1,20 @@
 """Seams around raised objects and seam visibility on a small simulated town, on the written raster."""
+import json
+import shutil
+
+import geopandas as gpd
 import numpy as np
 import pytest
 import rasterio
+from shapely.geometry import LineString, box
 
 from uavmosaic.core import simulation as sim
 from uavmosaic.core.errors import InputError
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
-from uavmosaic.core.simulation.evaluate import photometric_unevenness, seam_colour_difference, seam_crossing
+from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
+                                               seam_crossing)
 
 TOWN = dict(width=640, height=480, lines=3, frames_per_line=8, buildings=120, building_max_height_m=20.0,
             terrain_relief_m=1.0, water=False, seed=3)  # buildings up to 25 % of the 80 m flying height
@@ -41,14 +47,63 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     assert old.raised >= 5, "the town must hold raised objects inside the mosaic"
     assert new.raised == old.raised
     assert new.share < old.share
-    assert new.share <= 0.25  # measured 2 / 11 against 4 / 11 for voronoi (issue target: 5 %)
+    assert new.share <= 0.6  # see test_crossing_sees_a_seam_through_the_leaning_roof; issue target: 5 %
 
 
-def test_seam_colour_step_stays_near_voronoi(runs):
-    """Median colour step across seams on the written raster, measured 1.18 x voronoi + feather on
-    both stacks: channel gains brighten the corners (more texture contrast) and graph-cut seams
-    run along roof edges. The issue's 50 % reduction is not reached; bench/seams.py prints the figures."""
-    assert runs["graphcut"][2] <= 1.25 * runs["voronoi"][2]
+def test_seam_colour_step_stands_out_of_texture(runs):
+    """The colour step across seams (signed, averaged along the seam so texture cancels) against the
+    same measure inside the regions: seams show a step above that floor, and graph cut with
+    multiband blending and channel gains does not raise it far over voronoi + feather (measured in
+    bench/seams.py; the issue's 50 % reduction is not reached)."""
+    old, new = runs["voronoi"][2], runs["graphcut"][2]
+    assert old.seam > old.control > 0
+    assert new.seam <= 1.25 * old.seam
+
+
+def _one_building_flight(town, tmp_path):
+    """A copy of the town's truth holding a single tall building, and a frame that sees it leaning
+    (its nadir 20-45 m away) with another frame."""
+    from uavmosaic.core.simulation.truth import Truth
+
+    truth = Truth.load(town.out_dir)
+    flying = float(np.median([f.centre[2] for f in truth.frames])) - truth.takeoff_elevation
+    blds = gpd.read_file(f"{town.out_dir}/truth/buildings.gpkg")
+    for _, b in blds[blds["height"] >= 0.2 * flying].iterrows():
+        c = np.array(b.geometry.centroid.coords[0])
+        far = [f for f in truth.frames if 20 < np.hypot(*(np.array(f.centre[:2]) - c)) < 45]
+        if far:
+            break
+    else:
+        pytest.skip("no tall building seen leaning")
+    (tmp_path / "truth").mkdir()
+    shutil.copy(f"{town.out_dir}/truth/poses.json", tmp_path / "truth" / "poses.json")
+    blds[blds["id"] == b["id"]].to_file(tmp_path / "truth" / "buildings.gpkg", driver="GPKG")
+    other = next(f for f in truth.frames if f.name != far[0].name)
+    return tmp_path, b, far[0], other, blds.crs
+
+
+def _layer(path, regions, crs):
+    """A seam layer as layers.write_seams writes it: each region's outer ring and its frame."""
+    gdf = gpd.GeoDataFrame({"file": [n for n, _ in regions]},
+                           geometry=[LineString(p.exterior.coords) for _, p in regions], crs=crs)
+    gdf.to_file(path, driver="GPKG")
+    return path
+
+
+def test_crossing_sees_a_seam_through_the_leaning_roof(town, tmp_path):
+    """A region that holds the building's footprint but not its leaning roof is cut; one that holds
+    the building as both frames see it is clean. A footprint-only measure sees neither cut."""
+    fl, b, near, other, crs = _one_building_flight(town, tmp_path)
+    app = building_appearance(b.geometry, b["base"], b["height"], near.centre)
+    both = app.union(building_appearance(b.geometry, b["base"], b["height"], other.centre))
+    assert app.area > 1.5 * b.geometry.area  # the roof leans well outside the footprint
+    outer = box(*both.buffer(8).bounds)
+    island = b.geometry.buffer(2.0)
+    cut = seam_crossing(_layer(tmp_path / "cut.gpkg", [(near.name, island), (other.name, outer)], crs), fl)
+    assert (cut.raised, cut.crossed, cut.footprint_crossed) == (1, 1, 0)
+    whole = both.convex_hull.buffer(2.0)
+    clean = seam_crossing(_layer(tmp_path / "clean.gpkg", [(near.name, whole), (other.name, outer)], crs), fl)
+    assert (clean.raised, clean.crossed) == (1, 0)
 
 
 def test_channel_gains_even_out_the_mosaic(runs):

@@ -174,12 +174,47 @@ def _cell(gdf) -> float:
     return float(np.min(steps)) if steps.size else 0.0
 
 
+def _regions(seams_gpkg: str | Path):
+    """Frame regions of a seam layer: (file name, polygon) per region, and the seam-grid cell size."""
+    import geopandas as gpd
+    from shapely.geometry import Polygon
+
+    gdf = gpd.read_file(seams_gpkg)
+    if gdf.empty:
+        raise InputError(f"{seams_gpkg}: the seam layer is empty")
+    rings = [(str(name), Polygon(g.coords).buffer(0)) for name, g in zip(gdf["file"], gdf.geometry)
+             if len(g.coords) >= 4]
+    regions = []
+    for name, poly in rings:  # a region's ring encloses any region inside it: cut those out
+        inner = [q for _, q in rings
+                 if q is not poly and q.area < poly.area and poly.contains(q.representative_point())]
+        for q in inner:
+            poly = poly.difference(q)
+        regions.append((name, poly))
+    return regions, _cell(gdf)
+
+
+def building_appearance(footprint, base: float, height: float, centre) -> "Polygon":
+    """Where a building shows in a frame taken from `centre` and laid on the ground: its footprint,
+    its roof pushed away from the nadir by relief displacement, and the walls between (their hull).
+    A mosaic sampled through a surface that partly follows the roof shows it inside this hull."""
+    from shapely.geometry import MultiPoint
+
+    cx, cy, cz = centre
+    foot = np.asarray(footprint.exterior.coords)[:, :2]
+    s = (cz - base) / max(cz - base - height, 1e-3)
+    roof = np.array([cx, cy]) + s * (foot - [cx, cy])
+    return MultiPoint([tuple(p) for p in np.r_[foot, roof]]).convex_hull
+
+
 @dataclass(frozen=True)
 class SeamCrossing:
-    """Raised objects (truth buildings at least `min_ratio` of the flying height) and how many a seam crosses."""
+    """Raised objects (truth buildings at least `min_ratio` of the flying height) inside the mosaic,
+    how many a seam cuts or doubles, and how many the older footprint-only measure counted."""
 
     raised: int
     crossed: int
+    footprint_crossed: int = 0
 
     @property
     def share(self) -> float:
@@ -188,9 +223,12 @@ class SeamCrossing:
 
 def seam_crossing(seams_gpkg: str | Path, flight_dir: str | Path, min_ratio: float = 0.2,
                   margin_m: float = 1.0) -> SeamCrossing:
-    """How many raised objects a seam line runs through: buildings of truth/buildings.gpkg at least
-    `min_ratio` of the flying height tall, shrunk by `margin_m` (a seam grazing a wall or the
-    mosaic's absolute offset does not count)."""
+    """How many raised objects a seam spoils in the written mosaic. Each frame region shows a
+    building as that frame saw it (`building_appearance`); the building is clean when exactly one
+    region shows it and no seam of that region cuts its appearance. A seam through the leaning
+    roof or walls, or a second frame showing part of the building (doubled), counts as crossed.
+    Appearances are shrunk by `margin_m` (a seam grazing a wall or the mosaic's absolute offset
+    does not count). `footprint_crossed` is the share a seam through the ground footprint gives."""
     import geopandas as gpd
 
     truth = Truth.load(flight_dir)
@@ -198,45 +236,105 @@ def seam_crossing(seams_gpkg: str | Path, flight_dir: str | Path, min_ratio: flo
     blds = gpd.read_file(Path(flight_dir) / "truth" / "buildings.gpkg")
     tall = blds[blds["height"] >= min_ratio * flying]
     lines, coverage = seam_lines(seams_gpkg, with_coverage=True)
-    inside = [g.buffer(-margin_m) for g in tall.geometry if coverage.contains(g)]
-    return SeamCrossing(len(inside), sum(1 for g in inside if lines.intersects(g)))
+    regions, _ = _regions(seams_gpkg)
+    borders = [(name, poly, lines.intersection(poly.boundary.buffer(1e-6))) for name, poly in regions]
+    raised = crossed = footprint = 0
+    for foot, base, height in zip(tall.geometry, tall["base"], tall["height"]):
+        if not coverage.contains(foot):
+            continue
+        raised += 1
+        footprint += int(lines.intersects(foot.buffer(-margin_m)))
+        shown, cut = 0, False
+        for name, poly, border in borders:
+            if not poly.intersects(foot.buffer(3 * height)):
+                continue
+            app = building_appearance(foot, float(base), float(height), truth.frame(name).centre).buffer(-margin_m)
+            if poly.intersection(app).area > 0.25:
+                shown += 1
+                cut |= border.intersects(app)
+        crossed += int(cut or shown != 1)
+    return SeamCrossing(raised, crossed, footprint)
 
 
-def seam_colour_difference(mosaic_tif: str | Path, seams_gpkg: str | Path, offset_px: float = 3.0,
-                           spacing_px: float = 4.0) -> float:
-    """Median RGB distance (0-255 units) between the written mosaic's pixels `offset_px` either
-    side of each seam, sampled every `spacing_px` along the seams: how visible the seams are."""
+@dataclass(frozen=True)
+class SeamStep:
+    """Colour step across seams (median over seam pieces, RGB 0-255 units) and the same measure at
+    positions inside the regions, where no seam runs: the floor texture and noise leave."""
+
+    seam: float
+    control: float
+
+
+def seam_colour_difference(mosaic_tif: str | Path, seams_gpkg: str | Path, offset_px: float = 4.0,
+                           spacing_px: float = 4.0, box_px: int = 9, piece: int = 48,
+                           control_px: float = 16.0) -> SeamStep:
+    """How visible the seams of the written mosaic are, texture aside. Along every border between
+    two frames, colours are box-averaged (`box_px`) `offset_px` either side every `spacing_px`; the
+    signed difference (first frame minus second) is averaged over pieces of `piece` samples and
+    its RGB length taken: an exposure or colour step between the frames keeps its sign along the
+    piece while texture averages out. The median over pieces is the seam step; the control is the
+    same measure with both sides moved `control_px` into one region, where there is no seam."""
     import rasterio
+    from rasterio.features import rasterize
 
-    lines = seam_lines(seams_gpkg)
+    regions, cell = _regions(seams_gpkg)
     with rasterio.open(mosaic_tif) as src:
         img = src.read().astype(np.float32)
         inv = ~src.transform
         res = float(src.res[0])
-    parts = getattr(lines, "geoms", [lines])
-    diffs = []
-    for ln in parts:
-        if ln.length <= 0:
+        tr = src.transform
+    ok = img[3] > 0 if img.shape[0] >= 4 else np.ones(img.shape[1:], bool)
+    smooth = np.stack([cv2.blur(img[c], (box_px, box_px)) for c in range(3)])
+    full = cv2.erode(ok.astype(np.uint8), np.ones((box_px, box_px), np.uint8)) > 0
+    owner = rasterize([(poly, k) for k, (_, poly) in enumerate(regions) if not poly.is_empty], out_shape=ok.shape,
+                      transform=tr, fill=-1, dtype="int32")
+    seam, control = [], []
+    for k, part in ((k, part) for k, (_, poly) in enumerate(regions) for part in getattr(poly, "geoms", [poly])):
+        ring = part.exterior
+        if not ring.is_ccw:
+            ring = type(ring)(list(ring.coords)[::-1])
+        d = np.arange(0.0, ring.length, spacing_px * res)
+        if len(d) < piece:
             continue
-        d = np.arange(0.0, ln.length, spacing_px * res)
-        a = np.array([ln.interpolate(t).coords[0] for t in d])
-        b = np.array([ln.interpolate(min(ln.length, t + res)).coords[0] for t in d])
-        t = b - a
-        n = np.c_[-t[:, 1], t[:, 0]] / np.maximum(np.hypot(*t.T), 1e-12)[:, None] * offset_px * res
-        sides = []
-        for p in (a + n, a - n):
+        a = np.array([ring.interpolate(t).coords[0] for t in d])
+        b = np.array([ring.interpolate(t + res).coords[0] for t in d])
+        t = (b - a) / np.maximum(np.hypot(*(b - a).T), 1e-12)[:, None]
+        inward = np.c_[-t[:, 1], t[:, 0]]  # counter-clockwise ring: the interior is on the left
+
+        def look(p):
             col, row = inv * (p[:, 0], p[:, 1])
-            sides.append((np.asarray(row).astype(int), np.asarray(col).astype(int)))
-        ok = np.ones(len(a), bool)
-        for r, c in sides:
-            ok &= (r >= 0) & (c >= 0) & (r < img.shape[1]) & (c < img.shape[2])
-        (r1, c1), (r2, c2) = [(r[ok], c[ok]) for r, c in sides]
-        if img.shape[0] >= 4:
-            keep = (img[3, r1, c1] > 0) & (img[3, r2, c2] > 0)
-            r1, c1, r2, c2 = r1[keep], c1[keep], r2[keep], c2[keep]
-        diffs.append(np.linalg.norm(img[:3, r1, c1] - img[:3, r2, c2], axis=0))
-    allv = np.concatenate(diffs) if diffs else np.zeros(0)
-    return float(np.median(allv)) if allv.size else float("nan")
+            r, c = np.asarray(row).astype(int), np.asarray(col).astype(int)
+            inside = (r >= 0) & (c >= 0) & (r < ok.shape[0]) & (c < ok.shape[1])
+            r, c = np.where(inside, r, 0), np.where(inside, c, 0)
+            return smooth[:, r, c].T, np.where(inside & full[r, c], owner[r, c], -1)
+
+        near, shift = offset_px * res, control_px * res
+        px_in, own_in = look(a + near * inward)
+        px_out, own_out = look(a - near * inward)
+        ct_in, cown_in = look(a + (shift + near) * inward)
+        ct_out, cown_out = look(a + (shift - near) * inward)
+        pair = np.where((own_in == k) & (own_out >= 0) & (own_out != k), own_out, -1)
+        cpair = np.where((cown_in == k) & (cown_out == k), pair, -1)
+        seam += _pieces(px_in - px_out, pair, piece)
+        control += _pieces(ct_in - ct_out, cpair, piece)
+    med = lambda v: float(np.median(v)) if v else float("nan")  # noqa: E731
+    return SeamStep(med(seam), med(control))
+
+
+def _pieces(diff: np.ndarray, pair: np.ndarray, piece: int) -> list:
+    """RGB length of the mean signed difference over runs of `piece` consecutive samples along a
+    ring that lie on the same border (`pair` >= 0, equal)."""
+    out = []
+    start = 0
+    for i in range(1, len(pair) + 1):
+        if i == len(pair) or pair[i] != pair[start]:
+            if pair[start] >= 0:
+                for s in range(start, i - piece // 2 + 1, piece):
+                    e = min(i, s + piece)
+                    if e - s >= piece // 2:
+                        out.append(float(np.linalg.norm(diff[s:e].mean(axis=0))))
+            start = i
+    return out
 
 
 def photometric_unevenness(mosaic_tif: str | Path, truth_tif: str | Path, sigma_px: float = 32.0) -> float:
