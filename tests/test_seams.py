@@ -60,6 +60,52 @@ def test_seam_colour_step_is_measured_against_its_floor(runs):
         assert step.control > 0 and step.seam > 0
 
 
+def _one_building_flight(town, tmp_path):
+    """A copy of the town's truth holding a single tall building, and a frame that sees it leaning
+    (its nadir 20-45 m away) with another frame."""
+    from uavmosaic.core.simulation.truth import Truth
+
+    truth = Truth.load(town.out_dir)
+    flying = float(np.median([f.centre[2] for f in truth.frames])) - truth.takeoff_elevation
+    blds = gpd.read_file(f"{town.out_dir}/truth/buildings.gpkg")
+    for _, b in blds[blds["height"] >= 0.2 * flying].iterrows():
+        c = np.array(b.geometry.centroid.coords[0])
+        far = [f for f in truth.frames if 20 < np.hypot(*(np.array(f.centre[:2]) - c)) < 45]
+        if far:
+            break
+    else:
+        pytest.skip("no tall building seen leaning")
+    (tmp_path / "truth").mkdir()
+    shutil.copy(f"{town.out_dir}/truth/poses.json", tmp_path / "truth" / "poses.json")
+    blds[blds["id"] == b["id"]].to_file(tmp_path / "truth" / "buildings.gpkg", driver="GPKG")
+    other = next(f for f in truth.frames if f.name != far[0].name)
+    return tmp_path, b, far[0], other, blds.crs
+
+
+def _layer(path, regions, crs):
+    """A seam layer as layers.write_seams writes it: each region's outer ring and its frame."""
+    gdf = gpd.GeoDataFrame({"file": [n for n, _ in regions]},
+                           geometry=[LineString(p.exterior.coords) for _, p in regions], crs=crs)
+    gdf.to_file(path, driver="GPKG")
+    return path
+
+
+def test_crossing_sees_a_seam_through_the_leaning_roof(town, tmp_path):
+    """A region that holds the building's footprint but not its leaning roof is cut; one that holds
+    the building as both frames see it is clean. A footprint-only measure sees neither cut."""
+    fl, b, near, other, crs = _one_building_flight(town, tmp_path)
+    app = building_appearance(b.geometry, b["base"], b["height"], near.centre)
+    both = app.union(building_appearance(b.geometry, b["base"], b["height"], other.centre))
+    assert app.area > 1.5 * b.geometry.area  # the roof leans well outside the footprint
+    outer = box(*both.buffer(8).bounds)
+    island = b.geometry.buffer(2.0)
+    cut = seam_crossing(_layer(tmp_path / "cut.gpkg", [(near.name, island), (other.name, outer)], crs), fl)
+    assert (cut.raised, cut.crossed, cut.footprint_crossed) == (1, 1, 0)
+    whole = both.convex_hull.buffer(2.0)
+    clean = seam_crossing(_layer(tmp_path / "clean.gpkg", [(near.name, whole), (other.name, outer)], crs), fl)
+    assert (clean.raised, clean.crossed) == (1, 0)
+
+
 def test_channel_gains_even_out_the_mosaic(runs):
     """Per-channel gains and the lens falloff take exposure and vignetting out of the written mosaic
     (measured 9.2 -> 6.4 % unevenness)."""
