@@ -349,6 +349,25 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
     return labels
 
 
+def composite_tile(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, labels: np.ndarray, f: int,
+                   phot: Photometry, window: tuple, feather_px: int = 24, blend: str = "feather") -> np.ndarray:
+    """RGBA (4, rows, cols) of output `window` (r0, r1, c0, c1): the pixels composite() writes there, from
+    the seam `labels` (`f` output px per cell) and photometry computed once by the caller. The strips
+    are composited on the grid cut to the window's columns plus the blend's context (a cluster
+    worker's share of the mosaic)."""
+    r0, r1, c0, c1 = window
+    mix = _StripBlend(blend, feather_px, phot)
+    s0, s1 = max(0, (c0 - mix.margin) // f * f), min(grid.cols, c1 + mix.margin)
+    sub = replace(grid, x0=grid.x0 + s0 * grid.gsd, cols=s1 - s0)
+    shift = np.array([[1.0, 0, -s0], [0, 1, 0], [0, 0, 1]])
+    moved = [replace(fr, to_mosaic=shift @ fr.to_mosaic) for fr in frames]
+    cut = labels[:, s0 // f: int(math.ceil(s1 / f))]
+    cache = _FrameCache()
+    strips = [_composite_strip(moved, camera, cut, f, a, min(r1, a + STRIP), sub, mix, cache)
+              for a in range(r0, r1, STRIP)]
+    return np.concatenate(strips, axis=1)[:, :, c0 - s0: c1 - s0]
+
+
 @dataclass(frozen=True)
 class _StripBlend:
     """The blending of every strip: `feather` or `multiband`, its band and context rows."""

@@ -10,6 +10,7 @@ from pyproj.exceptions import CRSError
 from ..errors import InputError
 from ..registry import FEATURES
 from .blend import BLENDS
+from .cluster import parse_scheduler
 from .frames import MAX_TILT
 from .gains import GAINS
 from .seams import SEAM_METHODS
@@ -71,6 +72,7 @@ class MosaicConfig:
     dsm: Optional[str] = None
     min_sharpness_ratio: float = 0.2
     workers: int = 2
+    scheduler: str = ""  # "" (threads here), "local:N" or "tcp://host:port" (cluster.parse_scheduler)
 
     def __post_init__(self) -> None:
         """Every choice known and available, every number in range, the output CRS projected."""
@@ -100,6 +102,7 @@ class MosaicConfig:
         _check(self.feather_px >= 0, "feathering width", self.feather_px, "0 or more pixels")
         _check(self.min_sharpness_ratio >= 0, "minimum sharpness ratio", self.min_sharpness_ratio, "0 or more")
         _check(self.workers >= 1, "workers", self.workers, "at least 1")
+        parse_scheduler(self.scheduler)
         self.output_crs()
 
     def output_crs(self) -> Optional[CRS]:

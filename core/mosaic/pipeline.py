@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import logging
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
@@ -17,11 +16,13 @@ from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
 from ..errors import InputError, RegistrationError
 from .composite import OutputGrid, PlacedFrame, composite, grid_for, pair_gains
+from .cluster import ThreadMapper, open_mapper, parse_scheduler
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
 from .matching import MatchConfig, PairMatch, build_index, candidate_pairs, match_pair
 from .report import run_report
+from .tiles import composite_tiled
 from .solve import FrameGcp, Solution, gcp_observations, gcp_residuals, place_frames
 from ..progress import Monitor, as_monitor
 
@@ -59,11 +60,19 @@ class Composed:
     crs_wkt: Optional[str]
 
 
-def _pmap(fn, items, workers):
-    if workers <= 1:
-        return [fn(x) for x in items]
-    with ThreadPoolExecutor(workers) as ex:
-        return list(ex.map(fn, items))
+def _extract_one(job) -> Features:
+    """Features of one photo (a mapper task): job = (path, camera, method, megapixels, max_keypoints)."""
+    return extract(*job)
+
+
+def _match_group(job) -> List[Optional[PairMatch]]:
+    """Verified pairs of frame i with its candidates (a mapper task): its descriptor index built once.
+    job = (i, [j...], features of i, [features of j...], [MatchConfig per j], method, principal point)."""
+    i, js, fi, fjs, cfgs, method, centre = job
+    index = build_index(fi, method) if len(fi.points) else None
+    if index is None:
+        return [None] * len(js)
+    return [match_pair(i, j, fi, fj, c, index, centre) for j, fj, c in zip(js, fjs, cfgs)]
 
 
 def read_survey(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Camera]:
@@ -78,21 +87,16 @@ def read_survey(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Ca
     return survey, gcps, resolve_camera(first.meta, cfg.camera_file, cfg.hfov_deg)
 
 
-def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor):
-    """Features of every usable frame; blurred frames (sharpness far below the survey median)
-    become unusable. Returns the features by frame index, the usable flags and the skip reasons."""
+def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None):
+    """Features of every usable frame (run by `mapper`, default threads here); blurred frames
+    (sharpness far below the survey median) become unusable. Returns the features by frame index,
+    the usable flags and the skip reasons."""
+    mapper = mapper or ThreadMapper(cfg.workers)
     feats: List[Optional[Features]] = [None] * len(frames)
     usable = [f.usable for f in frames]
     todo = [f for f in frames if f.usable]
-    done = [0]
-
-    def _extract(f):
-        r = extract(f.path, cam, cfg.method, cfg.megapixels, cfg.max_keypoints)
-        done[0] += 1
-        mon.progress(done[0] / max(1, len(todo)))
-        return r
-
-    for f, r in zip(todo, _pmap(_extract, todo, cfg.workers)):
+    jobs = [(f.path, cam, cfg.method, cfg.megapixels, cfg.max_keypoints) for f in todo]
+    for f, r in zip(todo, mapper.map(_extract_one, jobs, mon)):
         feats[f.index] = r
     reasons = {f.index: f.skip_reason for f in frames if not f.usable}
     sharp = np.median([feats[f.index].sharpness for f in todo]) if todo else 0.0
@@ -121,33 +125,30 @@ def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], c
 
 
 def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[bool], cam: Camera,
-              mon: Monitor) -> List[PairMatch]:
-    """Verified pairs: each frame's descriptor index built once and matched against its candidates."""
+              mon: Monitor, mapper=None) -> List[PairMatch]:
+    """Verified pairs: each frame's descriptor index built once and matched against its candidates
+    (one `mapper` task per frame, default threads here)."""
+    mapper = mapper or ThreadMapper(cfg.workers)
     pairs_idx = pairs_to_match(cfg, frames, usable, cam)
     mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
     # a pair of tilted frames is related by a homography, not a similarity: verify it so, or the
     # perspective at its edges (~15 px at 15 deg) leaves only a narrow band of inliers
     tilted = [(off_nadir_deg(f.meta) or 0.0) > TILTED_DEG for f in frames]
     tilted_cfg = replace(mcfg, verify_model="projective") if cfg.model == "similarity" else mcfg
-    cnt = [0]
     groups: Dict[int, List[int]] = {}
     for i, j in pairs_idx:
         groups.setdefault(i, []).append(j)
-
-    def _match(i):
-        index = build_index(feats[i], cfg.method) if len(feats[i].points) else None
-        out = [match_pair(i, j, feats[i], feats[j], tilted_cfg if tilted[i] or tilted[j] else mcfg, index,
-                          (cam.cx, cam.cy)) if index is not None else None for j in groups[i]]
-        cnt[0] += len(groups[i])
-        mon.progress(cnt[0] / max(1, len(pairs_idx)))
-        return out
-
-    return [p for grp in _pmap(_match, sorted(groups), cfg.workers) for p in grp if p is not None]
+    used = sorted({k for i, js in groups.items() for k in (i, *js)})
+    handle = dict(zip(used, mapper.scatter([feats[k] for k in used])))  # each frame's features sent once
+    jobs = [(i, js, handle[i], [handle[j] for j in js], [tilted_cfg if tilted[i] or tilted[j] else mcfg for j in js],
+             cfg.method, (cam.cx, cam.cy)) for i, js in sorted(groups.items())]
+    return [p for grp in mapper.map(_match_group, jobs, mon) for p in grp if p is not None]
 
 
 def compose(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: List[PairMatch], feats,
-                 sol: Solution, mon: Monitor) -> Composed:
-    """Output grid at the GSD asked for (else the median frame GSD), gains, and the written mosaic."""
+                 sol: Solution, mon: Monitor, mapper=None) -> Composed:
+    """Output grid at the GSD asked for (else the median frame GSD), gains, and the written mosaic
+    (tile by tile on the cluster when `mapper` is distributed)."""
     frames, W, surface = survey.frames, sol.transforms, sol.surfaces
     scales = [placement.local_scale_heading(Wi, cam.cx, cam.cy)[0] for Wi in W.values()]
     gsd = cfg.gsd_m or float(np.median(scales))
@@ -162,9 +163,13 @@ def compose(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: List[PairMatc
     placed = [PlacedFrame(k, frames[k].path, grid.ground_to_pixel @ Wg[k], float(gains[k]),
                           surface[k].shifted(*origin[:2]) if k in surface else None) for k in sorted(Wg)]
     crs_wkt = survey.crs.to_wkt() if survey.crs is not None else None
-    labels = composite(placed, cam, grid, Path(cfg.output), crs_wkt, cfg.feather_px, cog=cfg.cog, monitor=mon,
-                       workers=cfg.workers, seams=cfg.seams_method, blend=cfg.blend,
-                       gains=cfg.gains if cfg.gain_compensation else "frame")
+    gains_kind = cfg.gains if cfg.gain_compensation else "frame"
+    if mapper is not None and mapper.distributed:
+        labels = composite_tiled(placed, cam, grid, Path(cfg.output), crs_wkt, mapper, cfg.feather_px, cog=cfg.cog,
+                                 monitor=mon, seams=cfg.seams_method, blend=cfg.blend, gains=gains_kind)
+    else:
+        labels = composite(placed, cam, grid, Path(cfg.output), crs_wkt, cfg.feather_px, cog=cfg.cog, monitor=mon,
+                           workers=cfg.workers, seams=cfg.seams_method, blend=cfg.blend, gains=gains_kind)
     return Composed(grid, Wg, placed, gains, labels, crs_wkt)
 
 
@@ -197,32 +202,33 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     timings["frames"] = time.perf_counter() - t
     mon.step(0.02)
 
-    t = time.perf_counter()
-    feats, usable, reasons = extract_features(cfg, frames, cam, mon.sub(0.02, 0.35))
-    mon.check()
-    timings["features"] = time.perf_counter() - t
+    with open_mapper(parse_scheduler(cfg.scheduler), cfg.workers) as mapper:  # a cluster lives for these stages
+        t = time.perf_counter()
+        feats, usable, reasons = extract_features(cfg, frames, cam, mon.sub(0.02, 0.35), mapper)
+        mon.check()
+        timings["features"] = time.perf_counter() - t
 
-    t = time.perf_counter()
-    pairs = match_frames(cfg, frames, feats, usable, cam, mon.sub(0.35, 0.6))
-    feats = [f.without_descriptors() if f is not None else None for f in feats]
-    mon.check()
-    timings["matching"] = time.perf_counter() - t
+        t = time.perf_counter()
+        pairs = match_frames(cfg, frames, feats, usable, cam, mon.sub(0.35, 0.6), mapper)
+        feats = [f.without_descriptors() if f is not None else None for f in feats]
+        mon.check()
+        timings["matching"] = time.perf_counter() - t
 
-    t = time.perf_counter()
-    sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
-    timings["placement"] = time.perf_counter() - t
-    mon.step(0.65)
-    if not sol.transforms:
-        raise RegistrationError(f"no frame of {cfg.images} could be placed: " +
-                                "; ".join(f"{frames[k].name}: {r}" for k, r in sorted(reasons.items())[:5]))
+        t = time.perf_counter()
+        sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
+        timings["placement"] = time.perf_counter() - t
+        mon.step(0.65)
+        if not sol.transforms:
+            raise RegistrationError(f"no frame of {cfg.images} could be placed: " +
+                                    "; ".join(f"{frames[k].name}: {r}" for k, r in sorted(reasons.items())[:5]))
 
-    cam = sol.camera  # the solved lens when self-calibrated: every later stage samples through it
-    camera_out = None
-    if sol.calibration is not None and sol.calibration.camera is not None and cfg.camera_out:
-        camera_out = str(cam.save(cfg.camera_out))
-    t = time.perf_counter()
-    done = compose(cfg, survey, cam, pairs, feats, sol, mon.sub(0.65, 0.95))
-    timings["compositing"] = time.perf_counter() - t
+        cam = sol.camera  # the solved lens when self-calibrated: every later stage samples through it
+        camera_out = None
+        if sol.calibration is not None and sol.calibration.camera is not None and cfg.camera_out:
+            camera_out = str(cam.save(cfg.camera_out))
+        t = time.perf_counter()
+        done = compose(cfg, survey, cam, pairs, feats, sol, mon.sub(0.65, 0.95), mapper)
+        timings["compositing"] = time.perf_counter() - t
 
     t = time.perf_counter()
     fp, sm, dm, csv_path = write_layers(cfg, frames, sol, pairs, reasons, done)

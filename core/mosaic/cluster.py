@@ -1,0 +1,242 @@
+"""Where the parallel stages run: threads in this process, or a dask.distributed cluster.
+
+A SCHEDULER text picks it: "" = a thread pool here; "local:N" = a LocalCluster of N worker
+processes started and stopped by the run; "tcp://host:port" = a running dask scheduler. Both give a
+Mapper whose `map(fn, items, monitor)` returns [fn(x) for x in items] in order, reports progress and
+honours cancellation between results. dask is imported only when a cluster is asked for."""
+from __future__ import annotations
+
+import contextlib
+import importlib
+import logging
+import os
+import re
+import sys
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterator, List, Optional, Sequence, Tuple
+
+from ..errors import InputError, MissingDependencyError
+from ..progress import Monitor, as_monitor
+
+log = logging.getLogger(__name__)
+
+RETRIES = 2  # a task whose worker raised is tried again this often (a lost worker's task is rescheduled by dask)
+POLL_S = 0.2  # how often cancellation is checked while tasks run
+INSTALL_HINT = ("install dask.distributed: `sudo apt install python3-dask python3-distributed` (Debian/Ubuntu "
+                "QGIS) or `python3 -m pip install \"dask[distributed]\"`")
+_REMOTE = re.compile(r"^(tcp|tls)://[^\s:/]+:(\d+)$")
+
+
+@dataclass(frozen=True)
+class Scheduler:
+    """Where to run: kind "threads" (this process), "local" (`workers` processes) or "remote" (`address`)."""
+
+    kind: str = "threads"
+    workers: int = 0
+    address: str = ""
+
+    @property
+    def distributed(self) -> bool:
+        return self.kind != "threads"
+
+
+def parse_scheduler(text: Optional[str]) -> Scheduler:
+    """The Scheduler a SCHEDULER text names; InputError saying the accepted forms otherwise."""
+    text = (text or "").strip()
+    if not text:
+        return Scheduler()
+    local = re.fullmatch(r"local:(\d+)", text)
+    if local and 1 <= int(local.group(1)) <= 256:
+        return Scheduler("local", int(local.group(1)))
+    remote = _REMOTE.match(text)
+    if remote and 0 < int(remote.group(2)) < 65536:
+        return Scheduler("remote", address=text)
+    raise InputError(f"scheduler {text!r} is not understood: leave it empty (in-process), give local:N "
+                     "(a cluster of N worker processes, 1 to 256) or tcp://host:port (a running dask scheduler)")
+
+
+class ThreadMapper:
+    """`map` over a pool of `workers` threads in this process (numpy/OpenCV release the GIL)."""
+
+    distributed = False
+
+    def __init__(self, workers: int = 1) -> None:
+        self.workers = max(1, int(workers))
+
+    def share(self, obj: Any) -> Any:
+        """A handle on `obj` to put in items: here, the object itself."""
+        return obj
+
+    def scatter(self, objs: Sequence[Any]) -> List[Any]:
+        """One handle per object (here, the objects)."""
+        return list(objs)
+
+    def map(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> List[Any]:
+        mon = as_monitor(monitor)
+        out: List[Any] = [None] * len(items)
+        if self.workers <= 1:
+            for k, item in enumerate(items):
+                mon.check()
+                out[k] = fn(item)
+                mon.progress((k + 1) / len(items))
+            return out
+        with ThreadPoolExecutor(self.workers) as ex:
+            pending = {ex.submit(fn, item): k for k, item in enumerate(items)}
+            try:
+                while pending:
+                    done, _ = wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED)
+                    for fut in done:
+                        out[pending.pop(fut)] = fut.result()
+                    mon.progress(1 - len(pending) / len(items))
+                    mon.check()
+            except BaseException:
+                for fut in pending:
+                    fut.cancel()
+                raise
+        return out
+
+
+class DaskMapper:
+    """`map` as dask tasks (each retried RETRIES times), results gathered in order; cancellation
+    cancels every task still queued or running."""
+
+    distributed = True
+
+    def __init__(self, client: Any) -> None:
+        self.client = client
+
+    @property
+    def workers(self) -> int:
+        return max(1, len(self.client.scheduler_info().get("workers", {})))
+
+    def share(self, obj: Any) -> Any:
+        """A future of `obj` held on every worker, to put in items (sent once, not per task)."""
+        return self.client.scatter(obj, broadcast=True, hash=False)
+
+    def scatter(self, objs: Sequence[Any]) -> List[Any]:
+        """One future per object, each sent to one worker and moved by dask where a task needs it."""
+        return list(self.client.scatter(list(objs), hash=False)) if objs else []
+
+    def map(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> List[Any]:
+        from distributed import as_completed
+
+        mon = as_monitor(monitor)
+        futures = [self.client.submit(fn, item, retries=RETRIES, pure=False) for item in items]
+        index = {fut.key: k for k, fut in enumerate(futures)}
+        out: List[Any] = [None] * len(items)
+        done = 0
+        try:
+            ready = as_completed(futures)
+            while not ready.is_empty():
+                mon.check()
+                if not ready.has_ready():
+                    time.sleep(POLL_S)
+                    continue
+                for fut in ready.next_batch(block=False):
+                    out[index[fut.key]] = fut.result()
+                    done += 1
+                mon.progress(done / len(items))
+        except BaseException:
+            self.client.cancel(futures)
+            raise
+        return out
+
+
+def package_root() -> Tuple[str, Path]:
+    """The top package holding this core (e.g. "uavmosaic") and the folder it sits in: what a
+    worker needs on its PYTHONPATH to unpickle the tasks."""
+    top = __name__.split(".")[0]
+    return top, Path(list(sys.modules[top].__path__)[0]).parent
+
+
+def worker_python() -> str:
+    """The Python interpreter for worker processes: this one, or inside an embedding program (QGIS,
+    qgis_process, whose sys.executable is the program itself) the python3.X beside its prefix."""
+    exe = Path(sys.executable or "")
+    if exe.name.startswith("python") and exe.is_file():
+        return str(exe)
+    for candidate in (Path(sys.exec_prefix) / "bin" / f"python{sys.version_info[0]}.{sys.version_info[1]}",
+                      Path(sys.exec_prefix) / "bin" / f"python{sys.version_info[0]}"):
+        if candidate.is_file():
+            return str(candidate)
+    raise MissingDependencyError(f"no Python interpreter found for the dask workers (this program is {exe}; "
+                                 f"looked in {Path(sys.exec_prefix) / 'bin'})")
+
+
+def _import_distributed():
+    try:
+        import distributed
+    except ImportError as exc:
+        raise MissingDependencyError(f"SCHEDULER needs dask.distributed, which is not installed ({exc}); "
+                                     + INSTALL_HINT) from None
+    return distributed
+
+
+def importable(module: str) -> str:
+    """Imports `module` (on a worker) and returns where from: the probe of a cluster's workers."""
+    return str(getattr(importlib.import_module(module), "__file__", module))
+
+
+@contextlib.contextmanager
+def _spawn_executable(python: str) -> Iterator[None]:
+    """multiprocessing spawns the LocalCluster's worker processes with `python` meanwhile."""
+    import multiprocessing.spawn as spawn
+
+    before = spawn.get_executable()
+    spawn.set_executable(python)
+    try:
+        yield
+    finally:
+        spawn.set_executable(before)
+
+
+@contextlib.contextmanager
+def _local_client(n: int) -> Iterator[Any]:
+    distributed = _import_distributed()
+    top, folder = package_root()
+    path = os.pathsep.join([str(folder)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+    with _spawn_executable(worker_python()), \
+            distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                     env={"PYTHONPATH": path}, silence_logs=logging.ERROR) as cluster, \
+            distributed.Client(cluster) as client:
+        log.info("dask LocalCluster of %d worker processes (%s) at %s", n, worker_python(), cluster.scheduler_address)
+        yield client
+
+
+@contextlib.contextmanager
+def _remote_client(address: str) -> Iterator[Any]:
+    distributed = _import_distributed()
+    try:
+        client = distributed.Client(address, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"no dask scheduler answers at {address} ({exc})") from None
+    with client:
+        yield client
+
+
+def _check_workers(client: Any, address: str) -> None:
+    """InputError unless the cluster has workers that can import this core."""
+    top, folder = package_root()
+    if not client.scheduler_info().get("workers"):
+        client.wait_for_workers(1, timeout=30)
+    try:
+        client.submit(importable, f"{top}.core.mosaic.cluster", pure=False).result(timeout=60)
+    except ImportError as exc:
+        raise InputError(f"the workers of {address} cannot import {top} ({exc}): start them with the plugin's "
+                         f"parent folder on PYTHONPATH, e.g. PYTHONPATH={folder} dask worker {address}") from None
+
+
+@contextlib.contextmanager
+def open_mapper(scheduler: Scheduler, workers: int = 1) -> Iterator[Any]:
+    """The Mapper of `scheduler` for the run; a LocalCluster is started here and closed on exit
+    (also on errors and cancellation)."""
+    if not scheduler.distributed:
+        yield ThreadMapper(workers)
+        return
+    opener = _local_client(scheduler.workers) if scheduler.kind == "local" else _remote_client(scheduler.address)
+    with opener as client:
+        _check_workers(client, scheduler.address or f"local:{scheduler.workers}")
+        yield DaskMapper(client)
