@@ -198,6 +198,14 @@
     <context>
         <name>BuildOrthomosaic</name>
         <message>
+            <source>Scheduler (empty, local:N or tcp://host:port)</source>
+            <translation>Ordonnanceur (vide, local:N ou tcp://hôte:port)</translation>
+        </message>
+        <message>
+            <source>Where feature extraction, pair matching and the compositing of output tiles run. Empty (default): threads in this process. local:N: a dask cluster of N worker processes on this computer, started and stopped by the run. tcp://host:port: a running dask scheduler, whose workers have the plugin's parent folder on PYTHONPATH and share the output folder. Placement stays one solve here. Needs dask.distributed (Debian: python3-dask python3-distributed; pip: dask[distributed]).</source>
+            <translation>Où s'exécutent l'extraction des points caractéristiques, l'appariement des paires et l'assemblage des tuiles de sortie. Vide (par défaut) : des fils d'exécution dans ce processus. local:N : une grappe dask de N processus de travail sur cet ordinateur, démarrée et arrêtée par l'exécution. tcp://hôte:port : un ordonnanceur dask en service, dont les processus de travail ont le dossier parent de l'extension dans PYTHONPATH et partagent le dossier de sortie. Le placement reste une seule résolution ici. Nécessite dask.distributed (Debian : python3-dask python3-distributed ; pip : dask[distributed]).</translation>
+        </message>
+        <message>
             <source>Self-calibrate the lens</source>
             <translation>Auto-étalonner l'objectif</translation>
         </message>

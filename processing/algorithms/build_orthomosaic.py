@@ -17,6 +17,7 @@ from qgis.core import (
     QgsProcessingParameterFile,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterRasterDestination,
+    QgsProcessingParameterString,
     QgsProcessingParameterVectorDestination,
 )
 
@@ -115,6 +116,11 @@ class BuildOrthomosaic(UavAlgorithm):
         "or GCPs; otherwise the mosaic is planar and a warning says which is missing.",
         "CRS": "Output CRS (projected). Empty: the UTM zone of the photos' GPS centroid.",
         "COG": "Write a Cloud-Optimized GeoTIFF.",
+        "SCHEDULER": "Where feature extraction, pair matching and the compositing of output tiles run. Empty "
+        "(default): threads in this process. local:N: a dask cluster of N worker processes on this computer, "
+        "started and stopped by the run. tcp://host:port: a running dask scheduler, whose workers have the "
+        "plugin's parent folder on PYTHONPATH and share the output folder. Placement stays one solve here. "
+        "Needs dask.distributed (Debian: python3-dask python3-distributed; pip: dask[distributed]).",
         "NEIGHBOURS": "Each frame is matched with the n frames before and after it (n = 7 in "
         "“A Robust Integrated Approach for Near "
         "Real-Time Seamless Orthomosaic Generation Using Off-the-Shelf UAVs”).",
@@ -191,6 +197,10 @@ class BuildOrthomosaic(UavAlgorithm):
             p.setFlags(p.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
             self.addParameter(p)
         self.addParameter(QgsProcessingParameterBoolean("COG", self.tr("Cloud-Optimized GeoTIFF"), False))
+        scheduler = QgsProcessingParameterString("SCHEDULER", self.tr("Scheduler (empty, local:N or tcp://host:port)"),
+                                                 DEFAULTS.scheduler, optional=True)
+        scheduler.setFlags(scheduler.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+        self.addParameter(scheduler)
         self.addParameter(QgsProcessingParameterRasterDestination("OUTPUT", self.tr("Orthomosaic")))
         self.addParameter(QgsProcessingParameterVectorDestination("FOOTPRINTS", self.tr("Frame footprints"),
                                                                   optional=True))
@@ -239,7 +249,8 @@ class BuildOrthomosaic(UavAlgorithm):
             camera_out=self.parameterAsFileOutput(parameters, "CAMERA_OUT", context) or None,
             footprints=optional_output("FOOTPRINTS") or beside(output, "_footprints.gpkg"), seams=optional_output("SEAMS"),
             report=self.parameterAsFileOutput(parameters, "REPORT", context) or None,
-            disparity_map=optional_output("DISPARITY_MAP"), dsm=optional_output("DSM"), **numbers)
+            disparity_map=optional_output("DISPARITY_MAP"), dsm=optional_output("DSM"),
+            scheduler=self.parameterAsString(parameters, "SCHEDULER", context).strip(), **numbers)
 
     def processAlgorithm(self, parameters: Dict[str, Any], context: QgsProcessingContext,  # noqa: N802
                          feedback: QgsProcessingFeedback) -> Dict[str, Any]:

@@ -1,0 +1,160 @@
+"""SCHEDULER: the same mosaic in-process, on a dask LocalCluster (local:2), on a running cluster
+(tcp://), tile by tile, with a worker killed mid-run, cancelled, and through qgis_process."""
+from __future__ import annotations
+
+import os
+import signal
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+pytest.importorskip("distributed")
+
+ALG = "uavmosaic:build_orthomosaic"
+
+
+@pytest.fixture(scope="module")
+def flight(tmp_path_factory):
+    from uavmosaic.core.simulation import SimulationConfig, run_simulation
+
+    cfg = SimulationConfig(width=320, height=240, lines=2, frames_per_line=5, buildings=4, water=False, seed=2)
+    return run_simulation(cfg, tmp_path_factory.mktemp("sched_flight"))
+
+
+@pytest.fixture(scope="module")
+def in_process(flight, tmp_path_factory):
+    from uavmosaic.core.mosaic.config import MosaicConfig
+    from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+
+    out = tmp_path_factory.mktemp("sched_ref") / "ref.tif"
+    build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(out), camera_file=flight.camera_json))
+    return out
+
+
+def _config(flight, out: Path, scheduler: str):
+    from uavmosaic.core.mosaic.config import MosaicConfig
+
+    return MosaicConfig(images=flight.images_dir, output=str(out), camera_file=flight.camera_json, scheduler=scheduler)
+
+
+def assert_same_mosaic(path: Path, ref: Path) -> None:
+    """Same grid, CRS, tiling and overviews, and the image within 0.1 GSD of the reference."""
+    import rasterio
+
+    with rasterio.open(path) as a, rasterio.open(ref) as b:
+        assert (a.width, a.height, a.count, a.crs) == (b.width, b.height, b.count, b.crs)
+        assert a.profile["tiled"] and a.block_shapes == b.block_shapes and a.overviews(1) == b.overviews(1)
+        gsd = b.transform.a
+        assert abs(a.transform.c - b.transform.c) < 0.1 * gsd and abs(a.transform.f - b.transform.f) < 0.1 * gsd
+        x, y = a.read(), b.read()
+    grey = [cv2.cvtColor(np.ascontiguousarray(im[:3].transpose(1, 2, 0)), cv2.COLOR_RGB2GRAY).astype(np.float64)
+            for im in (x, y)]
+    (dx, dy), _ = cv2.phaseCorrelate(*grey)
+    assert np.hypot(dx, dy) < 0.1, (dx, dy)
+    assert np.mean(x[3] == y[3]) > 0.99 and np.mean(np.abs(x[:3].astype(int) - y[:3]) <= 2) > 0.99
+    assert not [p for p in path.parent.iterdir() if p.name.startswith(f".{path.stem}.")]  # no tile folder, no partial
+
+
+def test_scheduler_text_parsed_or_refused():
+    from uavmosaic.core.errors import InputError
+    from uavmosaic.core.mosaic.cluster import Scheduler, parse_scheduler
+    from uavmosaic.core.mosaic.config import MosaicConfig
+
+    assert parse_scheduler("") == parse_scheduler("  ") == Scheduler()
+    assert parse_scheduler("local:3") == Scheduler("local", 3)
+    assert parse_scheduler("tcp://10.0.0.5:8786") == Scheduler("remote", address="tcp://10.0.0.5:8786")
+    for bad in ("local", "local:0", "local:x", "tcp://host", "http://host:8786", "dask"):
+        with pytest.raises(InputError, match=f"scheduler '{bad}' is not understood.*local:N.*tcp://host:port"):
+            MosaicConfig(images="/p", output="/o.tif", scheduler=bad)
+
+
+def test_tiles_assemble_to_the_in_process_mosaic(flight, in_process, tmp_path):
+    """composite_tiled with small tiles (context across tile edges) writes composite()'s pixels."""
+    from uavmosaic.core.mosaic import pipeline
+    from uavmosaic.core.mosaic.cluster import ThreadMapper
+    from uavmosaic.core.mosaic.solve import place_frames
+    from uavmosaic.core.mosaic.tiles import composite_tiled
+    from uavmosaic.core.progress import Monitor
+    import rasterio
+
+    cfg = _config(flight, tmp_path / "threads.tif", "")
+    survey, gcps, cam = pipeline.read_survey(cfg)
+    feats, usable, reasons = pipeline.extract_features(cfg, survey.frames, cam, Monitor())
+    pairs = pipeline.match_frames(cfg, survey.frames, feats, usable, cam, Monitor())
+    sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
+    done = pipeline.compose(cfg, survey, sol.camera, pairs, feats, sol, Monitor())
+    tiled = tmp_path / "tiled.tif"
+    labels = composite_tiled(done.placed, sol.camera, done.grid, tiled, done.crs_wkt, ThreadMapper(2), cfg.feather_px,
+                             tile=150)
+    assert np.array_equal(labels, done.labels)
+    with rasterio.open(tiled) as a, rasterio.open(cfg.output) as b:
+        assert a.profile == b.profile and a.overviews(1) == b.overviews(1)
+        x, y = a.read().astype(int), b.read().astype(int)
+    assert np.mean(np.abs(x - y) <= 1) > 0.999 and x[3].sum() > 0.5 * 255 * x[3].size
+
+
+def test_local_cluster_gives_the_in_process_mosaic(flight, in_process, tmp_path):
+    from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+
+    res = build_orthomosaic(_config(flight, tmp_path / "local.tif", "local:2"))
+    assert res.placed == 10
+    assert_same_mosaic(tmp_path / "local.tif", in_process)
+
+
+def test_running_cluster_by_address_and_a_worker_killed_mid_run(flight, in_process, tmp_path):
+    """tcp://: a cluster started beforehand; one of its worker processes is killed once features
+    are under way: its tasks are rerun elsewhere and the mosaic is still the in-process one."""
+    import psutil
+    from distributed import LocalCluster
+
+    from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+    from uavmosaic.core.progress import Monitor
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None, processes=True,
+                      env={"PYTHONPATH": str(Path(__import__("uavmosaic").__path__[0]).parent)}) as cluster:
+        killed = []
+
+        def kill_one(fraction):
+            if fraction > 0.05 and not killed:
+                workers = [p for p in psutil.Process().children(recursive=True) if "resource_tracker" not in
+                           " ".join(p.cmdline())]
+                os.kill(workers[0].pid, signal.SIGKILL)
+                killed.append(workers[0].pid)
+
+        res = build_orthomosaic(_config(flight, tmp_path / "remote.tif", cluster.scheduler_address), Monitor(kill_one))
+    assert killed and res.placed == 10
+    assert_same_mosaic(tmp_path / "remote.tif", in_process)
+
+
+def test_cancel_stops_the_cluster_and_writes_nothing(flight, tmp_path):
+    from uavmosaic.core.errors import CancelledError
+    from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+    from uavmosaic.core.progress import Monitor
+
+    asked = []
+    mon = Monitor(lambda f: asked.append(f) if f > 0.1 else None, lambda: bool(asked))
+    with pytest.raises(CancelledError):
+        build_orthomosaic(_config(flight, tmp_path / "cancelled.tif", "local:2"), mon)
+    assert not list(tmp_path.iterdir())
+
+
+def test_no_scheduler_at_the_address(flight, tmp_path):
+    from uavmosaic.core.errors import InputError
+    from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+
+    with pytest.raises(InputError, match="no dask scheduler answers at tcp://127.0.0.1:9"):
+        build_orthomosaic(_config(flight, tmp_path / "none.tif", "tcp://127.0.0.1:9"))
+
+
+@pytest.mark.qgis
+def test_local_cluster_through_qgis_process(qgis_process, flight, in_process, tmp_path):
+    """Under qgis_process (whose sys.executable is not a Python) the workers run Debian's python3."""
+    out = tmp_path / "qp.tif"
+    res = qgis_process(ALG, INPUT=flight.images_dir, CAMERA=flight.camera_json, OUTPUT=str(out),
+                       SCHEDULER="local:2")["results"]
+    assert int(res["PLACED"]) == 10
+    assert_same_mosaic(out, in_process)
+    with pytest.raises(RuntimeError, match="scheduler 'local:two' is not understood"):
+        qgis_process(ALG, INPUT=flight.images_dir, OUTPUT=str(tmp_path / "bad.tif"), SCHEDULER="local:two")
