@@ -153,17 +153,21 @@ def package_root() -> Tuple[str, Path]:
 
 
 def worker_python() -> str:
-    """The Python interpreter for worker processes: this one, or inside an embedding program (QGIS,
-    qgis_process, whose sys.executable is the program itself) the python3.X beside its prefix."""
+    """The Python interpreter for worker processes: this one when sys.executable is it (a Python
+    under this interpreter's prefix); inside an embedding program (QGIS, qgis_process, whose
+    sys.executable is the program itself or whatever `python3` PATH finds first) the python3.X
+    of the prefix the embedded interpreter runs from."""
     exe = Path(sys.executable or "")
-    if exe.name.startswith("python") and exe.is_file():
+    prefixes = {Path(sys.prefix), Path(sys.exec_prefix)}
+    if exe.name.lower().startswith("python") and exe.is_file() and any(p in exe.parents for p in prefixes):
         return str(exe)
-    for candidate in (Path(sys.exec_prefix) / "bin" / f"python{sys.version_info[0]}.{sys.version_info[1]}",
-                      Path(sys.exec_prefix) / "bin" / f"python{sys.version_info[0]}"):
+    version = f"{sys.version_info[0]}.{sys.version_info[1]}"
+    base = Path(sys.exec_prefix)
+    for candidate in (base / "bin" / f"python{version}", base / "python.exe", base / "bin" / f"python{version[0]}"):
         if candidate.is_file():
             return str(candidate)
     raise MissingDependencyError(f"no Python interpreter found for the dask workers (this program is {exe}; "
-                                 f"looked in {Path(sys.exec_prefix) / 'bin'})")
+                                 f"looked in {base})")
 
 
 def _import_distributed():
