@@ -25,6 +25,7 @@ log = logging.getLogger(__name__)
 
 RETRIES = 2  # a task whose worker raised is tried again this often (a lost worker's task is rescheduled by dask)
 POLL_S = 0.2  # how often cancellation is checked while tasks run
+WAIT_S = 60  # how long a cluster may take to have a worker
 INSTALL_HINT = ("install dask.distributed: `sudo apt install python3-dask python3-distributed` (Debian/Ubuntu "
                 "QGIS) or `python3 -m pip install \"dask[distributed]\"`")
 _REMOTE = re.compile(r"^(tcp|tls)://[^\s:/]+:(\d+)$")
@@ -200,7 +201,7 @@ def _spawn_executable(python: str) -> Iterator[None]:
 @contextlib.contextmanager
 def _local_client(n: int) -> Iterator[Any]:
     distributed = _import_distributed()
-    top, folder = package_root()
+    _, folder = package_root()
     path = os.pathsep.join([str(folder)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
     with _spawn_executable(worker_python()), \
             distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
@@ -224,8 +225,11 @@ def _remote_client(address: str) -> Iterator[Any]:
 def _check_workers(client: Any, address: str) -> None:
     """InputError unless the cluster has workers that can import this core."""
     top, folder = package_root()
-    if not client.scheduler_info().get("workers"):
-        client.wait_for_workers(1, timeout=30)
+    try:
+        client.wait_for_workers(1, timeout=WAIT_S)
+    except (TimeoutError, OSError) as exc:
+        raise InputError(f"no dask worker joined {address} within {WAIT_S} s ({exc}); the log of the "
+                         "workers says why") from None
     try:
         client.submit(importable, f"{top}.core.mosaic.cluster", pure=False).result(timeout=60)
     except ImportError as exc:
