@@ -1672,7 +1672,7 @@
         <message>
             <location filename="../processing/algorithms/live_mosaic.py" line="68" />
             <source>{} photos received: {} placed, {} waiting for a neighbour, {} skipped; last {}</source>
-            <translation>{} photos reçues : {} placées, {} en attente d&apos;une voisine, {} écartées ; dernière {}</translation>
+            <translation>{} photos reçues : {} placées, {} en attente d'une voisine, {} écartées ; dernière {}</translation>
         </message>
         <message>
             <location filename="../processing/algorithms/live_mosaic.py" line="79" />
@@ -1690,7 +1690,7 @@
         </message>
         <message>
             <source>Accuracy of the GCP observations in metres (their weight against GPS and matches).</source>
-            <translation>Précision des observations de points d&apos;appui en mètres (leur poids face au GPS et aux appariements).</translation>
+            <translation>Précision des observations de points d'appui en mètres (leur poids face au GPS et aux appariements).</translation>
         </message>
         <message>
             <source>All files (*.*)</source>
@@ -1698,7 +1698,7 @@
         </message>
         <message>
             <source>Anchor the mosaic with the photos' GPS; off: GCPs only, or a mosaic in pixel space without CRS.</source>
-            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d&apos;appui seuls, ou mosaïque en espace pixel sans SCR.</translation>
+            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d'appui seuls, ou mosaïque en espace pixel sans SCR.</translation>
         </message>
         <message>
             <source>Blending</source>
@@ -1706,7 +1706,7 @@
         </message>
         <message>
             <source>Blending across seams: feather (default, linear mix over the feathering width) or multiband (Laplacian pyramid: exposure and vignetting steps fade over a wide band, detail stays sharp; slower, and 0.02 m less accurate in the bench town).</source>
-            <translation>Fondu aux raccords : feather (par défaut, mélange linéaire sur la largeur de fondu) ou multibande (pyramide laplacienne : les sauts d&apos;exposition et de vignetage s&apos;estompent sur une large bande, les détails restent nets ; plus lent, et 0,02 m moins précis dans la ville du banc d&apos;essai).</translation>
+            <translation>Fondu aux raccords : feather (par défaut, mélange linéaire sur la largeur de fondu) ou multibande (pyramide laplacienne : les sauts d'exposition et de vignetage s'estompent sur une large bande, les détails restent nets ; plus lent, et 0,02 m moins précis dans la ville du banc d'essai).</translation>
         </message>
         <message>
             <source>Camera file</source>
@@ -1714,7 +1714,7 @@
         </message>
         <message>
             <source>Camera file (UAV Mosaic camera JSON, from the calibration algorithms). Empty: from EXIF.</source>
-            <translation>Fichier caméra (JSON caméra UAV Mosaic, issu des algorithmes de calibration). Vide : d&apos;après l&apos;EXIF.</translation>
+            <translation>Fichier caméra (JSON caméra UAV Mosaic, issu des algorithmes de calibration). Vide : d'après l'EXIF.</translation>
         </message>
         <message>
             <source>Cloud-Optimized GeoTIFF</source>
@@ -1726,7 +1726,7 @@
         </message>
         <message>
             <source>Depth-disparity filter: matches whose residual after a first fit exceeds this are removed as off-plane features (roofs, walls) before refitting, and matches explained as parallax of raised objects no longer count against a pair's confidence; empty: 3 x the median residual of the first fit (between 1 px and the RANSAC threshold); 0: off.</source>
-            <translation>Filtre de disparité en profondeur : les appariements dont le résidu après un premier ajustement dépasse cette valeur sont retirés comme éléments hors du plan (toits, murs) avant le nouvel ajustement, et les appariements expliqués par la parallaxe d&apos;objets surélevés ne comptent plus contre la confiance d&apos;une paire ; vide : 3 fois le résidu médian du premier ajustement (entre 1 px et le seuil RANSAC) ; 0 : désactivé.</translation>
+            <translation>Filtre de disparité en profondeur : les appariements dont le résidu après un premier ajustement dépasse cette valeur sont retirés comme éléments hors du plan (toits, murs) avant le nouvel ajustement, et les appariements expliqués par la parallaxe d'objets surélevés ne comptent plus contre la confiance d'une paire ; vide : 3 fois le résidu médian du premier ajustement (entre 1 px et le seuil RANSAC) ; 0 : désactivé.</translation>
         </message>
         <message>
             <source>Disparity filter threshold (working px; 0 = off, empty = automatic)</source>
@@ -1742,7 +1742,7 @@
         </message>
         <message>
             <source>Estimate camera tilt</source>
-            <translation>Estimer l&apos;inclinaison de la caméra</translation>
+            <translation>Estimer l'inclinaison de la caméra</translation>
         </message>
         <message>
             <source>Feature detector: SIFT (default, most robust), ORB (fastest) or AKAZE (not in OpenCV 5 wheels; choosing a detector this Python lacks stops with a message saying so).</source>
@@ -1754,11 +1754,11 @@
         </message>
         <message>
             <source>Field holding the GCP name (observations of one GCP in several photos share it).</source>
-            <translation>Champ contenant le nom du point d&apos;appui (les observations d&apos;un même point dans plusieurs photos le partagent).</translation>
+            <translation>Champ contenant le nom du point d'appui (les observations d'un même point dans plusieurs photos le partagent).</translation>
         </message>
         <message>
             <source>Field holding the role: control (used in the solve) or check (held out, its residual measures the accuracy); empty or missing: every point is a control point.</source>
-            <translation>Champ contenant le rôle : control (utilisé dans la résolution) ou check (tenu à l&apos;écart, son résidu mesure la précision) ; vide ou absent : tous les points sont des points d&apos;appui.</translation>
+            <translation>Champ contenant le rôle : control (utilisé dans la résolution) ou check (tenu à l'écart, son résidu mesure la précision) ; vide ou absent : tous les points sont des points d'appui.</translation>
         </message>
         <message>
             <source>Field naming the photo each observation is made in (empty: the raster itself).</source>
@@ -1770,7 +1770,7 @@
         </message>
         <message>
             <source>Folder the photos arrive in (JPEG/TIFF/PNG, with EXIF GPS and DJI XMP where available). Photos already there are taken first, in name order.</source>
-            <translation>Dossier où arrivent les photos (JPEG/TIFF/PNG, avec GPS EXIF et XMP DJI quand ils existent). Les photos déjà présentes sont prises d&apos;abord, dans l&apos;ordre des noms.</translation>
+            <translation>Dossier où arrivent les photos (JPEG/TIFF/PNG, avec GPS EXIF et XMP DJI quand ils existent). Les photos déjà présentes sont prises d'abord, dans l'ordre des noms.</translation>
         </message>
         <message>
             <source>Frame footprints</source>
@@ -1778,7 +1778,7 @@
         </message>
         <message>
             <source>Frame footprints (GeoPackage, Shapefile or GeoJSON, by the extension): file, placed, reason, inliers, confidence, residual. Empty: &lt;mosaic&gt;_footprints.gpkg beside the mosaic.</source>
-            <translation>Emprises des images (GeoPackage, Shapefile ou GeoJSON, selon l&apos;extension) : fichier, placée, raison, inliers, confiance, résidu. Vide : &lt;mosaïque&gt;_footprints.gpkg à côté de la mosaïque.</translation>
+            <translation>Emprises des images (GeoPackage, Shapefile ou GeoJSON, selon l'extension) : fichier, placée, raison, inliers, confiance, résidu. Vide : &lt;mosaïque&gt;_footprints.gpkg à côté de la mosaïque.</translation>
         </message>
         <message>
             <source>Frames placed</source>
@@ -1790,35 +1790,35 @@
         </message>
         <message>
             <source>Frames whose optical axis (XMP gimbal pitch and roll) is tilted more than this from nadir are skipped as oblique. Tilted frames below it (kites, poles, banking wings) are modelled: the XMP attitude starts each pose and centres its tilt prior.</source>
-            <translation>Les images dont l&apos;axe optique (tangage et roulis de la nacelle dans le XMP) s&apos;écarte de plus de cette valeur du nadir sont écartées comme obliques. En deçà, les images inclinées (cerf-volant, perche, ailes en virage) sont modélisées : l&apos;attitude XMP sert de départ à chaque pose et de centre à son a priori d&apos;inclinaison.</translation>
+            <translation>Les images dont l'axe optique (tangage et roulis de la nacelle dans le XMP) s'écarte de plus de cette valeur du nadir sont écartées comme obliques. En deçà, les images inclinées (cerf-volant, perche, ailes en virage) sont modélisées : l'attitude XMP sert de départ à chaque pose et de centre à son a priori d'inclinaison.</translation>
         </message>
         <message>
             <source>GCP accuracy (m)</source>
-            <translation>Précision des points d&apos;appui (m)</translation>
+            <translation>Précision des points d'appui (m)</translation>
         </message>
         <message>
             <source>GCP files (*.txt *.points *.gpkg)</source>
-            <translation>Fichiers de points d&apos;appui (*.txt *.points *.gpkg)</translation>
+            <translation>Fichiers de points d'appui (*.txt *.points *.gpkg)</translation>
         </message>
         <message>
             <source>GCP name field</source>
-            <translation>Champ du nom de point d&apos;appui</translation>
+            <translation>Champ du nom de point d'appui</translation>
         </message>
         <message>
             <source>GCP observations</source>
-            <translation>Observations de points d&apos;appui</translation>
+            <translation>Observations de points d'appui</translation>
         </message>
         <message>
             <source>GCP point layer</source>
-            <translation>Couche de points d&apos;appui</translation>
+            <translation>Couche de points d'appui</translation>
         </message>
         <message>
             <source>GCP point layer of the project or any layer of a GeoPackage, Shapefile or GeoJSON: map points as geometry (in the layer's CRS), photo name, pixel x/y (pixel-centre convention: (0, 0) is the centre of the top-left pixel) and role in the fields picked below; selected features only when asked. When both this layer and the GCP file are given, the layer is used and the file ignored (with a warning).</source>
-            <translation>Couche de points d&apos;appui du projet ou n&apos;importe quelle couche d&apos;un GeoPackage, Shapefile ou GeoJSON : points carte comme géométrie (dans le SCR de la couche), nom de photo, pixel x/y (convention du centre de pixel : (0, 0) est le centre du pixel en haut à gauche) et rôle dans les champs choisis ci-dessous ; entités sélectionnées seulement si demandé. Quand cette couche et le fichier de points d&apos;appui sont donnés tous deux, la couche est utilisée et le fichier ignoré (avec un avertissement).</translation>
+            <translation>Couche de points d'appui du projet ou n'importe quelle couche d'un GeoPackage, Shapefile ou GeoJSON : points carte comme géométrie (dans le SCR de la couche), nom de photo, pixel x/y (convention du centre de pixel : (0, 0) est le centre du pixel en haut à gauche) et rôle dans les champs choisis ci-dessous ; entités sélectionnées seulement si demandé. Quand cette couche et le fichier de points d'appui sont donnés tous deux, la couche est utilisée et le fichier ignoré (avec un avertissement).</translation>
         </message>
         <message>
             <source>GPS accuracy when the photos do not state it (m)</source>
-            <translation>Précision GPS quand les photos ne l&apos;indiquent pas (m)</translation>
+            <translation>Précision GPS quand les photos ne l'indiquent pas (m)</translation>
         </message>
         <message>
             <source>Global refinement</source>
@@ -1826,7 +1826,7 @@
         </message>
         <message>
             <source>Grows an orthomosaic while the photos arrive in a folder (a drone's downlink, a card reader): each photo, once its size has been stable for half a second, gets its features, is matched with the recent and the GPS-near earlier frames, placed, and composited into a preview QGIS can show during the flight; every REFINE_EVERY placed frames all frames are refined together and the preview tiles of frames that moved are redrawn. Temporary names (*.part, *.tmp), hidden files, non-photos and duplicates are left out, and undecodable photos skipped, each with the reason in the log and the report; a photo without an overlapping neighbour yet waits for a later one. When no photo has arrived for IDLE_TIMEOUT seconds, or on cancel, the final mosaic, footprints and report are written by the same stages as Build orthomosaic on the photos received.</source>
-            <translation>Fait grandir une orthomosaïque pendant que les photos arrivent dans un dossier (liaison descendante d&apos;un drone, lecteur de cartes) : chaque photo, dès que sa taille est stable depuis une demi-seconde, reçoit ses points caractéristiques, est appariée avec les images récentes et les images antérieures proches par GPS, placée, et composée dans un aperçu que QGIS peut afficher pendant le vol ; toutes les REFINE_EVERY images placées, toutes les images sont affinées ensemble et les tuiles d&apos;aperçu des images déplacées sont redessinées. Les noms temporaires (*.part, *.tmp), les fichiers cachés, les non-photos et les doublons sont écartés, et les photos non décodables ignorées, chacun avec la raison dans le journal et le rapport ; une photo sans voisine recouvrante attend une photo ultérieure. Quand aucune photo n&apos;est arrivée pendant IDLE_TIMEOUT secondes, ou à l&apos;annulation, la mosaïque finale, les emprises et le rapport sont écrits par les mêmes étapes que Construire l&apos;orthomosaïque sur les photos reçues.</translation>
+            <translation>Fait grandir une orthomosaïque pendant que les photos arrivent dans un dossier (liaison descendante d'un drone, lecteur de cartes) : chaque photo, dès que sa taille est stable depuis une demi-seconde, reçoit ses points caractéristiques, est appariée avec les images récentes et les images antérieures proches par GPS, placée, et composée dans un aperçu que QGIS peut afficher pendant le vol ; toutes les REFINE_EVERY images placées, toutes les images sont affinées ensemble et les tuiles d'aperçu des images déplacées sont redessinées. Les noms temporaires (*.part, *.tmp), les fichiers cachés, les non-photos et les doublons sont écartés, et les photos non décodables ignorées, chacun avec la raison dans le journal et le rapport ; une photo sans voisine recouvrante attend une photo ultérieure. Quand aucune photo n'est arrivée pendant IDLE_TIMEOUT secondes, ou à l'annulation, la mosaïque finale, les emprises et le rapport sont écrits par les mêmes étapes que Construire l'orthomosaïque sur les photos reçues.</translation>
         </message>
         <message>
             <source>Height above ground (m; instead of XMP RelativeAltitude)</source>
@@ -1834,7 +1834,7 @@
         </message>
         <message>
             <source>Horizontal field of view (degrees; instead of EXIF)</source>
-            <translation>Champ de vision horizontal (degrés ; au lieu de l&apos;EXIF)</translation>
+            <translation>Champ de vision horizontal (degrés ; au lieu de l'EXIF)</translation>
         </message>
         <message>
             <source>Horizontal field of view in degrees, used when no camera file is given.</source>
@@ -1862,7 +1862,7 @@
         </message>
         <message>
             <source>Maximum keypoints kept per frame, spread over the image (the strongest of each grid cell first).</source>
-            <translation>Nombre maximal de points caractéristiques conservés par image, répartis sur l&apos;image (les plus forts de chaque cellule de la grille d&apos;abord).</translation>
+            <translation>Nombre maximal de points caractéristiques conservés par image, répartis sur l'image (les plus forts de chaque cellule de la grille d'abord).</translation>
         </message>
         <message>
             <source>Maximum off-nadir gimbal tilt (degrees)</source>
@@ -1870,7 +1870,7 @@
         </message>
         <message>
             <source>Model each camera's small tilt (planar bundle adjustment of poses) after the similarity refinement. Needs GLOBAL_REFINEMENT and the similarity model; off: TERRAIN is ignored.</source>
-            <translation>Modéliser la légère inclinaison de chaque caméra (ajustement de faisceaux plan des poses) après l&apos;affinage en similitude. Nécessite GLOBAL_REFINEMENT et le modèle en similitude ; désactivé : TERRAIN est ignoré.</translation>
+            <translation>Modéliser la légère inclinaison de chaque caméra (ajustement de faisceaux plan des poses) après l'affinage en similitude. Nécessite GLOBAL_REFINEMENT et le modèle en similitude ; désactivé : TERRAIN est ignoré.</translation>
         </message>
         <message>
             <source>Model terrain relief</source>
@@ -1878,11 +1878,11 @@
         </message>
         <message>
             <source>Number of frames placed in the mosaic.</source>
-            <translation>Nombre d&apos;images placées dans la mosaïque.</translation>
+            <translation>Nombre d'images placées dans la mosaïque.</translation>
         </message>
         <message>
             <source>Number of frames skipped (see the report for reasons).</source>
-            <translation>Nombre d&apos;images écartées (voir le rapport pour les raisons).</translation>
+            <translation>Nombre d'images écartées (voir le rapport pour les raisons).</translation>
         </message>
         <message>
             <source>Numeric field holding the pixel column (pixel-centre convention).</source>
@@ -1898,15 +1898,15 @@
         </message>
         <message>
             <source>Optional GCPs observed in the photos (ODM gcp_list.txt with an optional 8th column 'check', or a point layer file naming the photo in the fields image, pixel_x, pixel_y, name, role): weighted constraints of the refinement, so a flight without GPS comes out georeferenced; checkpoints are held out and their residuals reported. A GCP point layer, with fields picked, can be given instead; the layer wins when both are given.</source>
-            <translation>Points d&apos;appui facultatifs observés dans les photos (gcp_list.txt d&apos;ODM avec une 8e colonne facultative « check », ou fichier de couche de points nommant la photo dans les champs image, pixel_x, pixel_y, name, role) : contraintes pondérées de l&apos;affinage, de sorte qu&apos;un vol sans GPS ressort géoréférencé ; les points de contrôle sont tenus à l&apos;écart et leurs résidus rapportés. Une couche de points d&apos;appui, avec ses champs choisis, peut être donnée à la place ; la couche l&apos;emporte quand les deux sont donnés.</translation>
+            <translation>Points d'appui facultatifs observés dans les photos (gcp_list.txt d'ODM avec une 8e colonne facultative « check », ou fichier de couche de points nommant la photo dans les champs image, pixel_x, pixel_y, name, role) : contraintes pondérées de l'affinage, de sorte qu'un vol sans GPS ressort géoréférencé ; les points de contrôle sont tenus à l'écart et leurs résidus rapportés. Une couche de points d'appui, avec ses champs choisis, peut être donnée à la place ; la couche l'emporte quand les deux sont donnés.</translation>
         </message>
         <message>
             <source>Optional GeoTIFF of the solved ground surface (metres above the solve's reference plane) at the seam resolution, in the mosaic's CRS, nodata outside the covered area. Without TERRAIN (or where it could not be solved) it holds the reference plane (0 m).</source>
-            <translation>GeoTIFF facultatif de la surface du sol résolue (mètres au-dessus du plan de référence de la résolution) à la résolution des raccords, dans le SCR de la mosaïque, sans donnée hors de la zone couverte. Sans TERRAIN (ou là où il n&apos;a pu être résolu) il contient le plan de référence (0 m).</translation>
+            <translation>GeoTIFF facultatif de la surface du sol résolue (mètres au-dessus du plan de référence de la résolution) à la résolution des raccords, dans le SCR de la mosaïque, sans donnée hors de la zone couverte. Sans TERRAIN (ou là où il n'a pu être résolu) il contient le plan de référence (0 m).</translation>
         </message>
         <message>
             <source>Optional camera file (UAV Mosaic JSON) of the self-calibrated camera, for later runs or the undistortion; written only when self-calibration succeeded.</source>
-            <translation>Fichier de caméra facultatif (JSON UAV Mosaic) de la caméra auto-étalonnée, pour des traitements ultérieurs ou la correction de distorsion ; écrit seulement si l&apos;auto-étalonnage a réussi.</translation>
+            <translation>Fichier de caméra facultatif (JSON UAV Mosaic) de la caméra auto-étalonnée, pour des traitements ultérieurs ou la correction de distorsion ; écrit seulement si l'auto-étalonnage a réussi.</translation>
         </message>
         <message>
             <source>Optional false-colour disparity map (R = dx, G = |d|, B = dy) as GeoTIFF.</source>
@@ -1918,7 +1918,7 @@
         </message>
         <message>
             <source>Orthomosaic GeoTIFF (RGB + alpha, tiled, compressed, with overviews).</source>
-            <translation>GeoTIFF de l&apos;orthomosaïque (RVB + alpha, tuilé, compressé, avec aperçus).</translation>
+            <translation>GeoTIFF de l'orthomosaïque (RVB + alpha, tuilé, compressé, avec aperçus).</translation>
         </message>
         <message>
             <source>Output CRS</source>
@@ -1942,7 +1942,7 @@
         </message>
         <message>
             <source>Pairwise transform model: similarity keeps distances over long strips (“Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs”), affine adds shear, projective models tilt but drifts. Only similarity is refined globally: with affine or projective the frames are chained only, and GLOBAL_REFINEMENT, ESTIMATE_TILT and TERRAIN are ignored (with a warning).</source>
-            <translation>Modèle de transformation par paire : la similitude conserve les distances sur de longues bandes (« Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs »), l&apos;affine ajoute le cisaillement, la projective modélise l&apos;inclinaison mais dérive. Seule la similitude est affinée globalement : en affine ou projective les images sont seulement chaînées, et GLOBAL_REFINEMENT, ESTIMATE_TILT et TERRAIN sont ignorés (avec un avertissement).</translation>
+            <translation>Modèle de transformation par paire : la similitude conserve les distances sur de longues bandes (« Incremental, Orthorectified and Loop-independent Mosaicking of Aerial Images Taken by micro UAVs »), l'affine ajoute le cisaillement, la projective modélise l'inclinaison mais dérive. Seule la similitude est affinée globalement : en affine ou projective les images sont seulement chaînées, et GLOBAL_REFINEMENT, ESTIMATE_TILT et TERRAIN sont ignorés (avec un avertissement).</translation>
         </message>
         <message>
             <source>Photo name field</source>
@@ -1962,7 +1962,7 @@
         </message>
         <message>
             <source>Preview raster (GDAL VRT of one GeoTIFF tile per frame, in the mosaic's CRS, at 4 times the frame GSD), rewritten after every update; its frame footprints are beside it as &lt;preview&gt;_footprints.gpkg. Empty: &lt;mosaic&gt;_preview.vrt beside the mosaic.</source>
-            <translation>Raster d&apos;aperçu (VRT GDAL d&apos;une tuile GeoTIFF par image, dans le SCR de la mosaïque, à 4 fois le GSD des images), réécrit après chaque mise à jour ; les emprises de ses images sont à côté, en &lt;preview&gt;_footprints.gpkg. Vide : &lt;mosaic&gt;_preview.vrt à côté de la mosaïque.</translation>
+            <translation>Raster d'aperçu (VRT GDAL d'une tuile GeoTIFF par image, dans le SCR de la mosaïque, à 4 fois le GSD des images), réécrit après chaque mise à jour ; les emprises de ses images sont à côté, en &lt;preview&gt;_footprints.gpkg. Vide : &lt;mosaic&gt;_preview.vrt à côté de la mosaïque.</translation>
         </message>
         <message>
             <source>Quality report</source>
@@ -1970,7 +1970,7 @@
         </message>
         <message>
             <source>Quality report (HTML, written next to the mosaic as name_report.html, shown in the Results Viewer): overview, frames placed and skipped with reasons, overlap map, GPS against solved positions, residual histogram, GCP table, camera, GSD, area and timings.</source>
-            <translation>Rapport de qualité (HTML, écrit à côté de la mosaïque sous le nom nom_report.html, affiché dans la visionneuse de résultats) : aperçu, images placées et écartées avec leurs raisons, carte du recouvrement, positions GPS face aux positions résolues, histogramme des résidus, tableau des points d&apos;appui, caméra, GSD, surface et durées.</translation>
+            <translation>Rapport de qualité (HTML, écrit à côté de la mosaïque sous le nom nom_report.html, affiché dans la visionneuse de résultats) : aperçu, images placées et écartées avec leurs raisons, carte du recouvrement, positions GPS face aux positions résolues, histogramme des résidus, tableau des points d'appui, caméra, GSD, surface et durées.</translation>
         </message>
         <message>
             <source>RANSAC inlier threshold in pixels at the registration resolution.</source>
@@ -1986,7 +1986,7 @@
         </message>
         <message>
             <source>Refine the placement of all frames together (the global least-squares refinement of Build orthomosaic, without tilt) every this many newly placed frames.</source>
-            <translation>Affine le placement de toutes les images ensemble (l&apos;affinage global par moindres carrés de Construire l&apos;orthomosaïque, sans inclinaison) toutes les fois que ce nombre de nouvelles images est placé.</translation>
+            <translation>Affine le placement de toutes les images ensemble (l'affinage global par moindres carrés de Construire l'orthomosaïque, sans inclinaison) toutes les fois que ce nombre de nouvelles images est placé.</translation>
         </message>
         <message>
             <source>Registration resolution (megapixels)</source>
@@ -1994,7 +1994,7 @@
         </message>
         <message>
             <source>Registration resolution; features are found at this size (0.6 MP as OpenCV's stitcher).</source>
-            <translation>Résolution de recalage ; les points caractéristiques sont cherchés à cette taille (0,6 MP comme l&apos;assembleur d&apos;OpenCV).</translation>
+            <translation>Résolution de recalage ; les points caractéristiques sont cherchés à cette taille (0,6 MP comme l'assembleur d'OpenCV).</translation>
         </message>
         <message>
             <source>Report</source>
@@ -2006,7 +2006,7 @@
         </message>
         <message>
             <source>Run report (JSON): per-frame transforms and figures, pairs, timings. Empty: &lt;mosaic&gt;.json beside the mosaic.</source>
-            <translation>Rapport d&apos;exécution (JSON) : transformations et chiffres par image, paires, durées. Vide : &lt;mosaïque&gt;.json à côté de la mosaïque.</translation>
+            <translation>Rapport d'exécution (JSON) : transformations et chiffres par image, paires, durées. Vide : &lt;mosaïque&gt;.json à côté de la mosaïque.</translation>
         </message>
         <message>
             <source>SIFT</source>
@@ -2030,7 +2030,7 @@
         </message>
         <message>
             <source>Self-calibrate the lens</source>
-            <translation>Auto-étalonner l&apos;objectif</translation>
+            <translation>Auto-étalonner l'objectif</translation>
         </message>
         <message>
             <source>Sequence neighbours matched (n)</source>
@@ -2038,7 +2038,7 @@
         </message>
         <message>
             <source>Solve a coarse grid of ground heights with the camera poses, so the matched rays meet on the ground surface rather than a plane, and composite through it (2.5-D orthorectification: removes the relief displacement of rolling terrain). Needs ESTIMATE_TILT (so GLOBAL_REFINEMENT and the similarity model too), a calibrated camera (a CAMERA file or a successful SELF_CALIBRATION) and GPS or GCPs; otherwise the mosaic is planar and a warning says which is missing.</source>
-            <translation>Résout une grille grossière d&apos;altitudes du sol avec les poses des caméras, pour que les rayons appariés se rencontrent sur la surface du sol plutôt que sur un plan, et compose l&apos;image à travers elle (orthorectification 2,5D : supprime le déplacement dû au relief d&apos;un terrain ondulé). Nécessite ESTIMATE_TILT (donc aussi GLOBAL_REFINEMENT et le modèle en similitude), une caméra étalonnée (un fichier CAMERA ou une SELF_CALIBRATION réussie) et un GPS ou des points d&apos;appui ; sinon la mosaïque est plane et un avertissement dit ce qui manque.</translation>
+            <translation>Résout une grille grossière d'altitudes du sol avec les poses des caméras, pour que les rayons appariés se rencontrent sur la surface du sol plutôt que sur un plan, et compose l'image à travers elle (orthorectification 2,5D : supprime le déplacement dû au relief d'un terrain ondulé). Nécessite ESTIMATE_TILT (donc aussi GLOBAL_REFINEMENT et le modèle en similitude), une caméra étalonnée (un fichier CAMERA ou une SELF_CALIBRATION réussie) et un GPS ou des points d'appui ; sinon la mosaïque est plane et un avertissement dit ce qui manque.</translation>
         </message>
         <message>
             <source>Solved camera file</source>
@@ -2054,7 +2054,7 @@
         </message>
         <message>
             <source>The run ends when no photo has arrived for this many seconds; the final mosaic is then written.</source>
-            <translation>L&apos;exécution se termine quand aucune photo n&apos;est arrivée pendant ce nombre de secondes ; la mosaïque finale est alors écrite.</translation>
+            <translation>L'exécution se termine quand aucune photo n'est arrivée pendant ce nombre de secondes ; la mosaïque finale est alors écrite.</translation>
         </message>
         <message>
             <source>Transform model</source>
@@ -2066,15 +2066,15 @@
         </message>
         <message>
             <source>Where seams run: voronoi (default) gives each pixel to the nearest frame centre (fastest, most accurate, cuts through buildings); graphcut and dp (dynamic programming) move each seam, near the middle between two camera nadirs, onto the path where the two frames agree in colour, and keep raised objects (where the frames disagree, or the solved surface stands above the ground) whole in the frame whose nadir is nearest, so they lean least.</source>
-            <translation>Tracé des raccords : voronoi (par défaut) donne chaque pixel à l&apos;image dont le centre est le plus proche (le plus rapide et le plus précis, coupe les bâtiments) ; graphcut et dp (programmation dynamique) déplacent chaque raccord, près du milieu entre deux nadirs de caméra, sur le chemin où les deux images concordent en couleur, et gardent les objets en relief (où les images divergent, ou la surface résolue dépasse le sol) entiers dans l&apos;image dont le nadir est le plus proche, là où ils penchent le moins.</translation>
+            <translation>Tracé des raccords : voronoi (par défaut) donne chaque pixel à l'image dont le centre est le plus proche (le plus rapide et le plus précis, coupe les bâtiments) ; graphcut et dp (programmation dynamique) déplacent chaque raccord, près du milieu entre deux nadirs de caméra, sur le chemin où les deux images concordent en couleur, et gardent les objets en relief (où les images divergent, ou la surface résolue dépasse le sol) entiers dans l'image dont le nadir est le plus proche, là où ils penchent le moins.</translation>
         </message>
         <message>
             <source>Width of the blending band across seams, in output pixels (multiband: the width of its coarsest band).</source>
-            <translation>Largeur de la bande de fondu de part et d&apos;autre des raccords, en pixels de sortie (multibande : la largeur de sa bande la plus grossière).</translation>
+            <translation>Largeur de la bande de fondu de part et d'autre des raccords, en pixels de sortie (multibande : la largeur de sa bande la plus grossière).</translation>
         </message>
         <message>
             <source>Without a camera file, solve the lens in the pose bundle adjustment: focal length, principal point and radial distortion k1, k2 (and k3, p1, p2 when they cut the residuals by 5 %), starting from the EXIF camera, held within about 10 % of its focal length; the recorded heights (XMP RelativeAltitude or HEIGHT) fix the scale. Falls back to the EXIF camera, with the reason in the log and the report, when the solve does not lower the residuals or is poorly determined. Needs ESTIMATE_TILT (so GLOBAL_REFINEMENT and the similarity model too).</source>
-            <translation>Sans fichier de caméra, résout l&apos;objectif dans l&apos;ajustement de faisceaux des poses : focale, point principal et distorsion radiale k1, k2 (et k3, p1, p2 quand ils réduisent les résidus de 5 %), à partir de la caméra EXIF, tenue à environ 10 % de sa focale ; les hauteurs enregistrées (XMP RelativeAltitude ou HEIGHT) fixent l&apos;échelle. Revient à la caméra EXIF, avec la raison dans le journal et le rapport, quand la résolution ne réduit pas les résidus ou est mal déterminée. Nécessite ESTIMATE_TILT (donc aussi GLOBAL_REFINEMENT et le modèle en similitude).</translation>
+            <translation>Sans fichier de caméra, résout l'objectif dans l'ajustement de faisceaux des poses : focale, point principal et distorsion radiale k1, k2 (et k3, p1, p2 quand ils réduisent les résidus de 5 %), à partir de la caméra EXIF, tenue à environ 10 % de sa focale ; les hauteurs enregistrées (XMP RelativeAltitude ou HEIGHT) fixent l'échelle. Revient à la caméra EXIF, avec la raison dans le journal et le rapport, quand la résolution ne réduit pas les résidus ou est mal déterminée. Nécessite ESTIMATE_TILT (donc aussi GLOBAL_REFINEMENT et le modèle en similitude).</translation>
         </message>
         <message>
             <source>Write a Cloud-Optimized GeoTIFF.</source>
@@ -2111,6 +2111,14 @@
         <message>
             <source>voronoi</source>
             <translation>voronoi</translation>
+        </message>
+        <message>
+            <source>Scheduler (empty, local:N or tcp://host:port)</source>
+            <translation>Ordonnanceur (vide, local:N ou tcp://hôte:port)</translation>
+        </message>
+        <message>
+            <source>Where feature extraction, pair matching and the compositing of output tiles run. Empty (default): threads in this process. local:N: a dask cluster of N worker processes on this computer, started and stopped by the run. tcp://host:port: a running dask scheduler, whose workers have the plugin's parent folder on PYTHONPATH and share the output folder. Placement stays one solve here. Needs dask.distributed (Debian: python3-dask python3-distributed; pip: dask[distributed]).</source>
+            <translation>Où s&apos;exécutent l&apos;extraction des points caractéristiques, l&apos;appariement des paires et l&apos;assemblage des tuiles de sortie. Vide (par défaut) : des fils d&apos;exécution dans ce processus. local:N : une grappe dask de N processus de travail sur cet ordinateur, démarrée et arrêtée par l&apos;exécution. tcp://hôte:port : un ordonnanceur dask en service, dont les processus de travail ont le dossier parent de l&apos;extension dans PYTHONPATH et partagent le dossier de sortie. Le placement reste une seule résolution ici. Nécessite dask.distributed (Debian : python3-dask python3-distributed ; pip : dask[distributed]).</translation>
         </message>
     </context>
     <context>
