@@ -129,8 +129,9 @@ def run(label: str, **kw):
     from uavmosaic.core.navigation.tracking import TrackConfig, track_flight
 
     r = track_flight(TrackConfig(**kw))
-    print(f"[{label}] {r.frames} frames, {r.distance_m:.0f} m flown, {r.fixes} fixes, {r.rate_fps:.1f} frames/s "
-          f"({r.prepare_seconds:.1f} s preparation: inputs, reference keypoints)")
+    print(f"[{label}] {r.frames} frames, {r.distance_m:.0f} m flown, {r.fixes} fixes, {r.rate_fps:.1f} frames/s, "
+          f"{r.cpu_rate_fps:.1f} frames per CPU second ({r.prepare_seconds:.1f} s preparation: inputs, reference "
+          f"keypoints)")
     return r
 
 

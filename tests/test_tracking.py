@@ -108,7 +108,7 @@ def test_kalman_follows_odometry_takes_fixes_and_gates_outliers():
     kf = ConstantVelocityKalman.start((0.0, 0.0), KalmanConfig(start_sigma=1.0))
     for _ in range(10):
         kf.predict((10.0, 0.0), 1.0)
-    assert np.allclose(kf.position, [100.0, 0.0]) and kf.sigma > 3.0
+    assert np.allclose(kf.position, [100.0, 0.0], atol=0.5) and kf.sigma > 3.0
     before = kf.sigma
     assert kf.update_position((104.0, 0.0), 1.0)
     assert 100.0 < kf.position[0] <= 104.0 and kf.sigma < before
@@ -117,6 +117,29 @@ def test_kalman_follows_odometry_takes_fixes_and_gates_outliers():
     assert abs(kf.position[0] - 114.0) < 2.0
     xy, cov = kf.smoothed()
     assert xy.shape == (12, 2) and cov.shape == (12, 2, 2) and (np.linalg.eigvalsh(cov) > 0).all()
+
+
+def test_kalman_averages_per_frame_tilt_offsets_along_a_smooth_path():
+    """Odometry and same-tilt fixes see each frame's nadir moved by its own tilt error e (4 m here): the filter
+    keeps them on the apparent position and the smooth path from it, so the path's error is well below e."""
+    rng = np.random.default_rng(3)
+    n, sigma_e = 120, 4.0
+    heading = np.where(np.arange(n) < 60, 90.0, 0.0)  # east, then a right angle to the north
+    step = np.stack([10.0 * np.sin(np.radians(heading)), 10.0 * np.cos(np.radians(heading))], axis=1)
+    p = np.cumsum(np.vstack([[0.0, 0.0], step[1:]]), axis=0)
+    q = p + np.vstack([[0.0, 0.0], rng.normal(0.0, sigma_e, (n - 1, 2))])
+    kf = ConstantVelocityKalman.start(p[0], KalmanConfig(start_sigma=1.0))
+    est = [kf.position]
+    for k in range(1, n):
+        kf.predict(q[k] - q[k - 1] + rng.normal(0.0, 0.3, 2), 0.3, sigma_e, heading[k] - heading[k - 1])
+        assert kf.update_position(q[k] + rng.normal(0.0, 1.0, 2), 1.0, apparent=True)
+        est.append(kf.position)
+    filtered = np.hypot(*(np.array(est) - p).T)
+    smoothed = np.hypot(*(kf.smoothed()[0] - p).T)
+    raw = np.hypot(*(q - p).T)
+    # measured: 0.63 and 0.39 of the raw offset; following the fixes frame by frame gives about 1
+    assert filtered.mean() < 0.7 * raw.mean() and smoothed.mean() < 0.5 * raw.mean(), (filtered.mean(),
+                                                                                       smoothed.mean(), raw.mean())
 
 
 # simulated flights ---------------------------------------------------------------------------

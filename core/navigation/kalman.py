@@ -1,13 +1,20 @@
-"""Constant-velocity Kalman filter in the plane: VO displacements drive the motion, reference fixes correct it.
+"""Kalman filter in the plane with an apparent position: VO and same-tilt fixes move it, a smooth path follows it.
 
-State [x, y, vx, vy] in metres and metres per frame (the time step is one frame). Visual odometry
-is the motion model (its per-frame displacement d moves the position and becomes the velocity);
-without it the filter coasts at constant velocity. Reference fixes are position measurements gated
-by their Mahalanobis distance. A Rauch-Tung-Striebel pass smooths the track
-afterwards for offline use.
+State [px, py, vx, vy, qx, qy, bx, by] in metres and metres per frame (the time step is one frame). p is the
+camera's true position, flown at a near-constant velocity that turns with the heading; q is where
+the frame's nadir appears when cast with the estimated tilt: q = p + e, e = h tan(tilt error) being
+new in every frame. Visual odometry measures q_b - q_a (the tilt errors of both frames telescope
+instead of accumulating), and the prior on e (zero, one sigma h tan(tilt sigma)) ties q to the
+smooth p, so that the per-frame tilt errors average out along the path instead of entering it.
+Fixes measure p (a resection solving its own attitude) or q (eq. 11, cast with the filter's tilt)
+plus b, the error the fixes share over many frames (the reference layer's georeferencing, a resection's
+attitude biased by the DEM's slope errors): a Gauss-Markov state of stationary one-sigma `bias_sigma` and
+correlation length `bias_frames`, so that averaging fixes does not claim to remove it. Fixes are gated
+by their Mahalanobis distance. A Rauch-Tung-Striebel pass smooths the track afterwards.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import List, Tuple
 
@@ -15,23 +22,33 @@ import numpy as np
 
 from ..errors import InputError
 
-F_CV = np.array([[1.0, 0, 1, 0], [0, 1, 0, 1], [0, 0, 1, 0], [0, 0, 0, 1]])
-H_POS = np.hstack([np.eye(2), np.zeros((2, 2))])
-F_VO = np.diag([1.0, 1.0, 0.0, 0.0])
+P_IDX, V_IDX, Q_IDX, B_IDX = slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 8)
+N = 8
+H_POS = np.hstack([np.eye(2), np.zeros((2, 4)), np.eye(2)])  # p + b
+H_APP = np.hstack([np.zeros((2, 4)), np.eye(2), np.eye(2)])  # q + b
+H_OFFSET = np.hstack([-np.eye(2), np.zeros((2, 2)), np.eye(2), np.zeros((2, 2))])  # q - p = e
 CHI2_2DOF_999 = 13.8155
+MIN_OFFSET_SIGMA = 0.05  # m: exact attitude still leaves q and p a little apart (numerical conditioning)
 
 
 @dataclass(frozen=True)
 class KalmanConfig:
-    """Noise levels: acceleration (process) per frame, and the gate applied to fixes."""
+    """Noise levels: acceleration (process) per frame, start, and the gate applied to fixes."""
 
-    accel_sigma: float = 2.0  # m / frame^2, how fast the velocity may change
+    accel_sigma: float = 0.5  # m / frame^2, how fast the velocity may change besides turning with the heading
     start_sigma: float = 5.0  # m, uncertainty of the start position
     gate_chi2: float = CHI2_2DOF_999
+    bias_frames: float = 30.0  # correlation length (frames) of the error the fixes share
 
     def __post_init__(self) -> None:
-        if self.accel_sigma <= 0 or self.start_sigma <= 0 or self.gate_chi2 <= 0:
+        if self.accel_sigma <= 0 or self.start_sigma <= 0 or self.gate_chi2 <= 0 or self.bias_frames <= 0:
             raise InputError("Kalman noise levels and gate must be positive")
+
+
+def _turn(deg: float) -> np.ndarray:
+    """Rotation of an (east, north) vector by a heading change of `deg` (clockwise from north)."""
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    return np.array([[c, s], [-s, c]])
 
 
 @dataclass
@@ -44,61 +61,93 @@ class ConstantVelocityKalman:
     history: List[Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=list)
 
     @classmethod
-    def start(cls, position, cfg: KalmanConfig, speed_sigma: float = 100.0) -> "ConstantVelocityKalman":
-        """Filter at a known start position with an unknown velocity."""
-        x = np.array([position[0], position[1], 0.0, 0.0], float)
-        P = np.diag([cfg.start_sigma ** 2] * 2 + [speed_sigma ** 2] * 2)
+    def start(cls, position, cfg: KalmanConfig, speed_sigma: float = 100.0,
+              bias_sigma: float = 0.0) -> "ConstantVelocityKalman":
+        """Filter at a known start position with an unknown velocity (q starts at p), the fixes' shared error
+        of one-sigma `bias_sigma` (m)."""
+        x = np.array([position[0], position[1], 0.0, 0.0, position[0], position[1], 0.0, 0.0], float)
+        s2, b2 = cfg.start_sigma ** 2, max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
+        P = np.diag([s2, s2, speed_sigma ** 2, speed_sigma ** 2, s2, s2, b2, b2])
+        P[0, 4] = P[4, 0] = P[1, 5] = P[5, 1] = s2
+        P[Q_IDX, Q_IDX] += np.eye(2) * MIN_OFFSET_SIGMA ** 2
         kf = cls(cfg, x, P)
-        kf.history.append((x.copy(), P.copy(), x.copy(), P.copy(), np.eye(4)))
+        kf.history.append((x.copy(), P.copy(), x.copy(), P.copy(), np.eye(N)))
         return kf
 
     @property
     def position(self) -> np.ndarray:
-        return self.x[:2].copy()
+        """Estimated true position p (m)."""
+        return self.x[P_IDX].copy()
+
+    @property
+    def apparent(self) -> np.ndarray:
+        """Estimated apparent position q (m): the nadir as the frame's estimated tilt casts it."""
+        return self.x[Q_IDX].copy()
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """Covariance (2, 2) of the true position, m^2."""
+        return self.P[P_IDX, P_IDX].copy()
 
     @property
     def sigma(self) -> float:
         """One-sigma horizontal position uncertainty (m): root of the larger covariance eigenvalue."""
-        return float(np.sqrt(max(np.linalg.eigvalsh(self.P[:2, :2]).max(), 0.0)))
+        return float(np.sqrt(max(np.linalg.eigvalsh(self.P[P_IDX, P_IDX]).max(), 0.0)))
 
-    def predict(self, displacement=None, sigma: float = 0.0) -> None:
-        """Advance one frame: by the VO displacement (m) with its one-sigma error, else at constant velocity."""
+    def predict(self, displacement=None, sigma: float = 0.0, offset_sigma: float = 0.0, turn_deg: float = 0.0,
+                bias_sigma: float = 0.0) -> None:
+        """Advance one frame. The path flies on at its velocity turned by `turn_deg`; the apparent position moves
+        by the VO displacement (m, one-sigma `sigma`), or with the path when there is none. `offset_sigma` (m)
+        is this frame's tilt error on the ground, h tan(tilt sigma); `bias_sigma` (m) the stationary one-sigma
+        of the fixes' shared error."""
+        q = self.cfg.accel_sigma ** 2
+        rho = math.exp(-1.0 / self.cfg.bias_frames)
+        F = np.eye(N)
+        F[B_IDX, B_IDX] = rho * np.eye(2)
+        F[P_IDX, V_IDX] = np.eye(2)
+        F[V_IDX, V_IDX] = _turn(turn_deg)
+        G = np.zeros((N, 2))
+        G[P_IDX], G[V_IDX] = 0.5 * np.eye(2), np.eye(2)
+        u = np.zeros(N)
         if displacement is None:
-            q = self.cfg.accel_sigma ** 2
-            G = np.array([[0.5, 0], [0, 0.5], [1, 0], [0, 1]])
-            F, u, Q = F_CV, np.zeros(4), q * (G @ G.T) + np.eye(4) * 1e-6
+            F[Q_IDX, V_IDX] = np.eye(2)
+            G[Q_IDX] = 0.5 * np.eye(2)
         else:
-            d = np.asarray(displacement, float)
-            F, u = F_VO, np.concatenate([d, d])
-            Q = np.diag([sigma ** 2, sigma ** 2, sigma ** 2 + 1e-6, sigma ** 2 + 1e-6])
+            u[Q_IDX] = np.asarray(displacement, float)
+        Q = q * (G @ G.T) + np.eye(N) * 1e-6
+        Q[B_IDX, B_IDX] += np.eye(2) * (1.0 - rho ** 2) * max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
+        if displacement is not None:
+            Q[Q_IDX, Q_IDX] += np.eye(2) * sigma ** 2
         x_prior, P_prior = F @ self.x + u, F @ self.P @ F.T + Q
         self.history.append((x_prior.copy(), P_prior.copy(), x_prior.copy(), P_prior.copy(), F))
         self.x, self.P = x_prior, P_prior
+        self._update(H_OFFSET, np.zeros(2), np.eye(2) * max(offset_sigma, MIN_OFFSET_SIGMA) ** 2)
 
-    def _update(self, H: np.ndarray, z: np.ndarray, R: np.ndarray, gate: bool) -> bool:
+    def _update(self, H: np.ndarray, z: np.ndarray, R: np.ndarray) -> None:
         y = z - H @ self.x
         S = H @ self.P @ H.T + R
-        if gate and float(y @ np.linalg.solve(S, y)) > self.cfg.gate_chi2:
-            return False
         K = self.P @ H.T @ np.linalg.inv(S)
         self.x = self.x + K @ y
-        I_KH = np.eye(4) - K @ H
+        I_KH = np.eye(N) - K @ H
         self.P = I_KH @ self.P @ I_KH.T + K @ R @ K.T
         prior = self.history[-1]
         self.history[-1] = (prior[0], prior[1], self.x.copy(), self.P.copy(), prior[4])
-        return True
 
-    def update_position(self, position, sigma: float, floor: float = 0.0) -> bool:
-        """Reference fix (m); rejected (False) when it fails the gate, whose spread is at least `floor`."""
+    def update_position(self, position, sigma: float, floor: float = 0.0, apparent: bool = False) -> bool:
+        """Fix (m) of the true position, or of the apparent one (`apparent`: cast with the filter's tilt);
+        rejected (False) when it fails the gate, whose spread is at least `floor`."""
+        H = H_APP if apparent else H_POS
         R = np.eye(2) * sigma ** 2
-        y = np.asarray(position, float) - self.x[:2]
-        S = self.P[:2, :2] + R + np.eye(2) * floor ** 2
+        z = np.asarray(position, float)
+        y = z - H @ self.x
+        S = H @ self.P @ H.T + R + np.eye(2) * floor ** 2
         if float(y @ np.linalg.solve(S, y)) > self.cfg.gate_chi2:
             return False
-        return self._update(H_POS, np.asarray(position, float), R, gate=False)
+        self._update(H, z, R)
+        return True
 
     def smoothed(self) -> Tuple[np.ndarray, np.ndarray]:
-        """Rauch-Tung-Striebel smoothed positions (N, 2) and their covariances (N, 2, 2), one per step
+        """Rauch-Tung-Striebel smoothed true positions (N, 2) and their covariances (N, 2, 2), one per step
         (start + each predict)."""
         n = len(self.history)
         xs = [h[2] for h in self.history]
@@ -109,4 +158,4 @@ class ConstantVelocityKalman:
             C = Ps[k] @ F.T @ np.linalg.inv(P_prior)
             out_x[k] = xs[k] + C @ (out_x[k + 1] - x_prior)
             out_P[k] = Ps[k] + C @ (out_P[k + 1] - P_prior) @ C.T
-        return np.array([x[:2] for x in out_x]), np.array([P[:2, :2] for P in out_P])
+        return np.array([x[P_IDX] for x in out_x]), np.array([P[P_IDX, P_IDX] for P in out_P])

@@ -97,8 +97,12 @@ def equalize(gray: np.ndarray, tile_px: int = 80) -> np.ndarray:
 
 def detect(gray: np.ndarray, camera: Camera, feature: str = "orb", n_features: int = 1000,
            working_width: int = 640, mask: Optional[np.ndarray] = None) -> Features:
-    """Keypoints and descriptors of a full-resolution grey frame, detected at working resolution."""
+    """Keypoints and descriptors of a grey frame, detected at working resolution; pixels are full-resolution.
+
+    `gray` may be a reduced decode of the photo (cv2.IMREAD_REDUCED_*): its scale is its width over the camera's.
+    """
     small, factor = working_image(gray, working_width)
+    factor *= gray.shape[1] / float(camera.width)
     small = equalize(small)
     detector = make_detector(feature, n_features)
     if mask is not None and factor != 1.0:

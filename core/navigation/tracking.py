@@ -1,11 +1,15 @@
 """GPS-denied flight tracking: visual odometry + reference-map fixes + Kalman filter, written as GeoPackage.
 
-The stages (attitude, odometry, refmap, kalman, shapefix; flightlog for the altitude and truth files) are composed here in one visible loop:
+The stages (attitude, odometry, refmap, kalman, shapefix; flightlog for the altitude and truth files) are
+composed here in one visible loop:
 frame features -> motion -> metres through h = a - e -> Kalman prediction -> (every few frames)
 reference fix -> gated Kalman position update (and the altitude offset from the fix's height).
+The filter (core.navigation.kalman) keeps each frame's tilt error apart from the smooth path, and the
+error all fixes share (the reference's georeferencing) as a state of its own.
 Where the local-feature fixes find nothing, building shapes matched to an outline layer can give the fix
 (use_shapes, core.navigation.shapefix).
-A dead-reckoning track (VO only) is carried alongside for comparison, and the Kalman track is smoothed (RTS) at the end.
+A dead-reckoning track (VO only) is carried alongside for comparison, and the Kalman track is smoothed (RTS)
+at the end.
 """
 from __future__ import annotations
 
@@ -43,6 +47,7 @@ log = logging.getLogger(__name__)
 
 HEADING_SOURCES = ("auto", "xmp", "image")
 PNP_TILT_SIGMA_DEG = 0.4  # attitude error of a resection fix, as a pointing error of its position
+APPARENT_FIXES = ("eq11",)  # fix methods cast with the frame's estimated tilt: they measure the apparent position
 BIAS_GAIN = 0.3  # weight of each new fix in the running estimate of the altitude offset
 
 
@@ -72,8 +77,8 @@ class TrackConfig:
     fix_every: int = 1  # keypoint fix attempted every n frames
     register_every: int = 3  # full SIFT registration every k frames when no keypoint fix (paper 004: 3)
     fix_sigma_m: Optional[float] = None
-    reference_sigma_m: float = 2.0  # georeferencing error of the reference layer (one sigma per axis), added to
-    # the written uncertainty: the filter cannot see a bias common to all fixes
+    reference_sigma_m: float = 2.0  # georeferencing error of the reference layer (one sigma per axis): part of the
+    # error all fixes share, which the filter carries as a state (no number of fixes averages it out)
     use_attitude: bool = True  # correct VO and fixes for the XMP gimbal pitch/roll offsets from nadir
     attitude_sigma_deg: float = 1.0  # error of the XMP pitch/roll: the tilts are shrunk by how much they can be trusted
     truth_file: Optional[str] = None  # simulator poses.json or CSV name,lat,lon
@@ -132,11 +137,17 @@ class TrackResult:
     stats: Dict[str, ErrorStats]  # 'vo_only', 'filtered', 'smoothed' (when a truth is known)
     cache_file: Optional[str] = None
     prepare_seconds: float = 0.0  # reading inputs and building/loading the reference keypoints
+    cpu_seconds: float = 0.0  # processor time of the tracking loop (all threads of the process)
 
     @property
     def rate_fps(self) -> float:
         """Frames per second of the tracking loop (preparation excluded)."""
         return self.frames / max(self.seconds, 1e-9)
+
+    @property
+    def cpu_rate_fps(self) -> float:
+        """Frames per processor second of the loop: the rate on one free core when OpenCV runs one thread."""
+        return self.frames / max(self.cpu_seconds, 1e-9)
 
 
 # inputs --------------------------------------------------------------------------------------
@@ -199,8 +210,17 @@ class _Row:
     alt_bias: float = 0.0
 
 
-def _gray(path: Path) -> np.ndarray:
-    img = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+REDUCED_READS = ((8, cv2.IMREAD_REDUCED_GRAYSCALE_8), (4, cv2.IMREAD_REDUCED_GRAYSCALE_4),
+                 (2, cv2.IMREAD_REDUCED_GRAYSCALE_2))
+
+
+def _gray(path: Path, width: int = 0, min_width: int = 0) -> np.ndarray:
+    """The photo in grey levels; a JPEG is decoded at 1/2, 1/4 or 1/8 size (DCT scaling, several times faster)
+    when that is still at least `min_width` wide (`width`: the photo's full width; 0 = always full size)."""
+    flag = cv2.IMREAD_GRAYSCALE
+    if width and min_width and path.suffix.lower() in (".jpg", ".jpeg"):
+        flag = next((f for k, f in REDUCED_READS if width // k >= min_width), flag)
+    img = cv2.imread(str(path), flag)
     if img is None:
         raise FileFormatError(f"{path}: not a readable image")
     return img
@@ -258,10 +278,10 @@ def track_flight(config: TrackConfig, monitor: Optional[Monitor] = None) -> Trac
     ref = _reference_map(cfg, inp, mon.sub(0.0, 0.1)) if cfg.reference else None
     outlines = outline_mask(cfg.outlines, ref.image, inp.crs.to_wkt()) if ref is not None and cfg.use_shapes else None
     loop = mon.sub(0.1 if ref else 0.0, 0.95)
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     rows, kf = _track(cfg, inp, ref, outlines, loop)
-    seconds = time.perf_counter() - started
-    return _write_outputs(cfg, inp.crs, inp.photos, inp.metas, rows, kf.smoothed(), (started - prepared, seconds), ref)
+    timing = (started - prepared, time.perf_counter() - started, time.process_time() - cpu)
+    return _write_outputs(cfg, inp.crs, inp.photos, inp.metas, rows, kf.smoothed(), timing, ref)
 
 
 def read_inputs(cfg: TrackConfig) -> _Inputs:
@@ -302,21 +322,21 @@ def _reference_map(cfg: TrackConfig, inp: _Inputs, monitor: Monitor) -> Referenc
 def _track(cfg: TrackConfig, inp: _Inputs, ref: Optional[ReferenceMap], outline_mask: Optional[np.ndarray],
            loop: Monitor) -> Tuple[List[_Row], ConstantVelocityKalman]:
     """The loop over the frames: odometry prediction, then a reference fix where one is found."""
-    st = _State(ConstantVelocityKalman.start(inp.start, cfg.kalman), inp.yaw0, inp.start.copy(), inp.yaw0,
-                np.zeros(2))
+    bias = _bias_sigma(cfg, inp.height(0, 0.0, inp.start)) if ref is not None else 0.0
+    st = _State(ConstantVelocityKalman.start(inp.start, cfg.kalman, bias_sigma=bias), inp.yaw0, inp.start.copy(),
+                inp.yaw0, np.zeros(2))
     od = cfg.odometry
     rows: List[_Row] = []
     for i, path in enumerate(inp.photos):
-        gray = _gray(path)
+        gray = _gray(path, inp.camera.width, 0 if ref is not None else od.working_width)
         feats = detect(gray, inp.camera, od.feature, od.n_features, od.working_width)
         inliers = _odometry_step(st, cfg, inp, i, feats, path.name) if st.prev is not None else 0
         height = inp.height(i, st.bias, st.kf.position)
         fix, used = None, False
         if ref is not None:
             fix, used, height = _fix_step(st, cfg, inp, ref, outline_mask, i, gray, height)
-        rows.append(_Row(float(st.kf.x[0]), float(st.kf.x[1]), st.yaw, st.kf.P[:2, :2].copy(), height,
-                         float(st.vo_pos[0]),
-                         float(st.vo_pos[1]), inliers, fix, used, st.bias))
+        rows.append(_Row(float(st.kf.x[0]), float(st.kf.x[1]), st.yaw, st.kf.covariance, height,
+                         float(st.vo_pos[0]), float(st.vo_pos[1]), inliers, fix, used, st.bias))
         st.prev = (feats, height, max(1.0, inp.altitude[i] - inp.ground(st.vo_pos)))
         loop.step((i + 1) / len(inp.photos))
     return rows, st.kf
@@ -328,8 +348,10 @@ def _odometry_step(st: _State, cfg: TrackConfig, inp: _Inputs, i: int, feats, na
     motion = estimate_motion(st.prev[0], feats, cfg.odometry, camera)
     if motion is None:
         log.warning("%s: too few matches with the previous frame; coasting on the last motion", name)
-        st.kf.predict()
-        st.yaw = inp.xmp_yaw[i] if inp.use_xmp else st.yaw
+        yaw_b = inp.xmp_yaw[i] if inp.use_xmp else st.yaw
+        st.kf.predict(offset_sigma=_offset_sigma(inp, st.prev[1]), turn_deg=_turn_deg(st.yaw, yaw_b),
+                      bias_sigma=_bias_sigma(cfg, st.prev[1]))
+        st.yaw = yaw_b
         st.vo_yaw = st.yaw if inp.use_xmp else st.vo_yaw
         st.vo_pos = st.vo_pos + st.vo_step
         return 0
@@ -340,8 +362,8 @@ def _odometry_step(st: _State, cfg: TrackConfig, inp: _Inputs, i: int, feats, na
     h_b = max(1.0, inp.altitude[i] - st.bias - inp.ground(ahead))
     d = displacement(motion, st.yaw, yaw_b, h_a, h_b, *tt)
     gsd = h_b / camera.fx
-    st.kf.predict(d, 0.5 * gsd + 0.03 * float(np.hypot(*d)) + math.sqrt(2.0) * h_b * math.tan(
-        math.radians(inp.tilt_sigma_deg)))
+    st.kf.predict(d, 0.5 * gsd + 0.03 * float(np.hypot(*d)), _offset_sigma(inp, h_b), _turn_deg(st.yaw, yaw_b),
+                  _bias_sigma(cfg, h_b))
     vh_a = st.prev[2]
     vh_b = max(1.0, inp.altitude[i] - inp.ground(st.vo_pos + displacement(motion, st.vo_yaw, vo_yaw_b, vh_a, vh_a,
                                                                             *tt)))
@@ -349,6 +371,23 @@ def _odometry_step(st: _State, cfg: TrackConfig, inp: _Inputs, i: int, feats, na
     st.yaw, st.vo_yaw = yaw_b, vo_yaw_b
     st.vo_pos = st.vo_pos + st.vo_step
     return motion.inliers
+
+
+def _offset_sigma(inp: _Inputs, height: float) -> float:
+    """One-sigma (m) of a frame's apparent offset on the ground: its tilt error at `height`."""
+    return height * math.tan(math.radians(inp.tilt_sigma_deg))
+
+
+def _bias_sigma(cfg: TrackConfig, height: float) -> float:
+    """One-sigma (m) of the error the fixes share over many frames: the reference's georeferencing, and for
+    resections the attitude they solve, biased alike in neighbouring frames by the DEM's slope errors."""
+    pointing = height * math.tan(math.radians(PNP_TILT_SIGMA_DEG)) if cfg.fix_method == "pnp" else 0.0
+    return math.hypot(cfg.reference_sigma_m, pointing)
+
+
+def _turn_deg(yaw_a: float, yaw_b: float) -> float:
+    """Heading change (degrees, -180..180) from yaw_a to yaw_b: the path's velocity turns with it."""
+    return (yaw_b - yaw_a + 180.0) % 360.0 - 180.0
 
 
 def _fix_step(st: _State, cfg: TrackConfig, inp: _Inputs, ref: ReferenceMap, outline_mask: Optional[np.ndarray],
@@ -362,8 +401,9 @@ def _fix_step(st: _State, cfg: TrackConfig, inp: _Inputs, ref: ReferenceMap, out
                         _search_radius(camera, height, st.kf.sigma), height, st.yaw, 3.0 * st.kf.sigma + 10.0)
     if fix is None:
         return None, False, height
-    sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height, inp.tilt_sigma_deg if known else 1.7)
-    if not st.kf.update_position((fix.x, fix.y), sigma, floor=0.01 * height + 2.0 * ref.image.res):
+    sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height)
+    if not st.kf.update_position((fix.x, fix.y), sigma, floor=0.01 * height + 2.0 * ref.image.res,
+                                 apparent=fix.method in APPARENT_FIXES):
         log.info("%s: reference fix rejected by the Kalman gate", inp.photos[i].name)
         return fix, False, height
     if not inp.use_xmp:
@@ -395,13 +435,12 @@ def _altitudes(cfg: TrackConfig, metas: Sequence[PhotoMeta], start_ground: float
                      "give an altitude CSV")
 
 
-def fix_sigma(fix: Fix, res: float, height: float, tilt_sigma_deg: float) -> float:
-    """One-sigma error (m) of a fix: reference pixels, shrinking with the inliers, plus a pointing error: of the
-    tilt eq. 11 was cast with (`tilt_sigma_deg`, at least 0.3 degrees), or of the resection's own attitude."""
+def fix_sigma(fix: Fix, res: float, height: float) -> float:
+    """One-sigma error (m) of a fix: reference pixels, shrinking with the inliers, plus for a resection the error
+    of its own attitude. Fixes cast with the filter's tilt (APPARENT_FIXES) measure the apparent position, whose
+    tilt error the filter carries itself."""
     sigma = 2.0 * res * (1.0 + 30.0 / max(fix.inliers, 1))
-    if fix.method == "eq11":
-        sigma += height * math.tan(math.radians(max(tilt_sigma_deg, 0.3)))
-    elif fix.method == "pnp":  # the resection's own attitude error (tilt/translation ambiguity): measured ~0.4 deg
+    if fix.method == "pnp":  # the resection's own attitude error (tilt/translation ambiguity): measured ~0.4 deg
         sigma += height * math.tan(math.radians(PNP_TILT_SIGMA_DEG))
     return sigma
 
@@ -428,7 +467,7 @@ def _search_radius(camera: Camera, height: float, sigma: float) -> float:
 def _write_outputs(cfg: TrackConfig, crs, photos, metas, rows: List[_Row], smoothing: Tuple[np.ndarray, np.ndarray],
                    timing: tuple, ref: Optional[ReferenceMap]) -> TrackResult:
     """The 'frames' and 'track' layers and the statistics JSON, with the errors against the truth."""
-    prepare_seconds, seconds = timing
+    prepare_seconds, seconds, cpu_seconds = timing
     smooth = smoothing[0]
     est = np.array([[r.x, r.y] for r in rows])
     vo = np.array([[r.vo_x, r.vo_y] for r in rows])
@@ -439,8 +478,7 @@ def _write_outputs(cfg: TrackConfig, crs, photos, metas, rows: List[_Row], smoot
     stats = {k: s for k, s in (("vo_only", error_stats(vo, truth, distance)),
                                ("filtered", error_stats(est, truth, distance)),
                                ("smoothed", error_stats(smooth, truth, distance))) if s is not None}
-    map_var = cfg.reference_sigma_m ** 2 if ref is not None else 0.0
-    frames = _frames_layer(crs, [p.name for p in photos], rows, est, vo, smoothing, truth, map_var)
+    frames = _frames_layer(crs, [p.name for p in photos], rows, est, vo, smoothing, truth)
     track = _track_layer(crs, est, smooth, vo, stats)
     out = Path(cfg.output)
     with atomic_path(out) as tmp:
@@ -449,7 +487,7 @@ def _write_outputs(cfg: TrackConfig, crs, photos, metas, rows: List[_Row], smoot
     fixes = sum(r.fix_used for r in rows)
     stats_path = out.with_name(out.stem + "_stats.json")
     doc = {"frames": len(rows), "fixes": fixes, "distance_m": distance, "seconds": seconds,
-           "prepare_seconds": prepare_seconds, "crs": crs_string(crs),
+           "cpu_seconds": cpu_seconds, "prepare_seconds": prepare_seconds, "crs": crs_string(crs),
            "stats": {k: asdict(v) for k, v in stats.items()}}
     with atomic_path(stats_path) as tmp:
         tmp.write_text(json.dumps(doc, indent=1), encoding="utf-8")
@@ -462,31 +500,32 @@ def _write_outputs(cfg: TrackConfig, crs, photos, metas, rows: List[_Row], smoot
         log.warning("no reference fix was accepted: check that the reference covers the flight")
     return TrackResult(str(out), f"{out}|layername=frames", f"{out}|layername=track", str(stats_path),
                        crs_string(crs), len(rows), fixes, distance, seconds, stats,
-                       ref.cache_file if ref is not None else None, prepare_seconds)
+                       ref.cache_file if ref is not None else None, prepare_seconds, cpu_seconds)
 
 
 def _frames_layer(crs, names: List[str], rows: List[_Row], est: np.ndarray, vo: np.ndarray,
-                  smoothing: Tuple[np.ndarray, np.ndarray], truth: np.ndarray, map_var: float = 0.0):
+                  smoothing: Tuple[np.ndarray, np.ndarray], truth: np.ndarray):
     """Point layer (WGS 84) of the per-frame estimates, fixes and errors.
 
     The uncertainty is written in full: sigma_m is the one-sigma of the ellipse's major axis, and
     cov_xx, cov_xy, cov_yy (m^2, working CRS east/north) the filtered covariance whose 95 % ellipse
-    is d^T C^-1 d <= 5.99; smooth_cov_* are the smoothed track's. Both include `map_var` (m^2), the
-    reference layer's own georeferencing error, which no number of fixes averages out.
+    is d^T C^-1 d <= 5.99; smooth_cov_* are the smoothed track's. Both include the error the fixes share
+    (the reference layer's own georeferencing, reference_sigma_m), which no number of fixes averages out.
     """
     import geopandas as gpd
     from shapely.geometry import Point
 
     known = np.isfinite(truth).all(axis=1)
     lon, lat = to_lonlat(crs, est[:, 0], est[:, 1])
-    smooth, smooth_cov = smoothing[0], smoothing[1] + np.eye(2) * map_var
+    smooth, smooth_cov = smoothing
     err = np.hypot(*(est - truth).T)
     records = []
     for i, r in enumerate(rows):
-        cov = r.cov + np.eye(2) * map_var
+        cov = r.cov
         records.append({
             "frame": i + 1, "name": names[i], "lat": float(lat[i]), "lon": float(lon[i]), "x": r.x, "y": r.y,
-            "heading": _wrap(r.yaw), "sigma_m": float(np.sqrt(np.linalg.eigvalsh(cov).max())), "height_m": r.height, "alt_bias_m": r.alt_bias,
+            "heading": _wrap(r.yaw), "sigma_m": float(np.sqrt(np.linalg.eigvalsh(cov).max())), "height_m": r.height,
+            "alt_bias_m": r.alt_bias,
             "vo_inliers": r.vo_inliers,
             "fix_used": int(r.fix_used), "fix_method": r.fix.method if r.fix else "",
             "fix_inliers": r.fix.inliers if r.fix else 0,
