@@ -48,7 +48,9 @@ log = logging.getLogger(__name__)
 HEADING_SOURCES = ("auto", "xmp", "image")
 PNP_TILT_SIGMA_DEG = 0.4  # attitude error of a resection fix, as a pointing error of its position
 APPARENT_FIXES = ("eq11",)  # fix methods cast with the frame's estimated tilt: they measure the apparent position
-BIAS_GAIN = 0.3  # weight of each new fix in the running estimate of the altitude offset
+ALTITUDE_SIGMA_M = 10.0  # error of the altitude (barometer, GPS or XMP relative) before any fix has measured it
+ALTITUDE_DRIFT_M = 0.1  # how much the altitude offset may change per frame (barometer drift)
+FIX_HEIGHT_SIGMA = (2.0, 0.01)  # error of a resection's camera height: metres + fraction of the height
 
 
 @dataclass(frozen=True)
@@ -266,6 +268,7 @@ class _State:
     vo_yaw: float
     vo_step: np.ndarray  # last VO displacement, repeated when a frame cannot be matched
     bias: float = 0.0  # altitude error estimated from the fixes' heights (barometer offset)
+    bias_var: float = ALTITUDE_SIGMA_M ** 2  # its variance (m^2): the odometry's scale error is |d| sigma / h
     prev: Optional[tuple] = None  # (features, height, VO-only height) of the previous frame
 
 
@@ -362,8 +365,10 @@ def _odometry_step(st: _State, cfg: TrackConfig, inp: _Inputs, i: int, feats, na
     h_b = max(1.0, inp.altitude[i] - st.bias - inp.ground(ahead))
     d = displacement(motion, st.yaw, yaw_b, h_a, h_b, *tt)
     gsd = h_b / camera.fx
-    st.kf.predict(d, 0.5 * gsd + 0.03 * float(np.hypot(*d)), _offset_sigma(inp, h_b), _turn_deg(st.yaw, yaw_b),
-                  _bias_sigma(cfg, h_b))
+    step = float(np.hypot(*d))
+    st.bias_var += ALTITUDE_DRIFT_M ** 2
+    st.kf.predict(d, 0.5 * gsd + step * (0.03 + math.sqrt(st.bias_var) / h_b), _offset_sigma(inp, h_b),
+                  _turn_deg(st.yaw, yaw_b), _bias_sigma(cfg, h_b))
     vh_a = st.prev[2]
     vh_b = max(1.0, inp.altitude[i] - inp.ground(st.vo_pos + displacement(motion, st.vo_yaw, vo_yaw_b, vh_a, vh_a,
                                                                             *tt)))
@@ -409,7 +414,9 @@ def _fix_step(st: _State, cfg: TrackConfig, inp: _Inputs, ref: ReferenceMap, out
     if not inp.use_xmp:
         st.yaw = fix.yaw
     if fix.z is not None:
-        st.bias += BIAS_GAIN * (inp.altitude[i] - fix.z - st.bias)
+        gain = st.bias_var / (st.bias_var + (FIX_HEIGHT_SIGMA[0] + FIX_HEIGHT_SIGMA[1] * height) ** 2)
+        st.bias += gain * (inp.altitude[i] - fix.z - st.bias)
+        st.bias_var *= 1.0 - gain
         height = inp.height(i, st.bias, st.kf.position)
     return fix, True, height
 
