@@ -4,8 +4,9 @@ State [px, py, vx, vy, qx, qy, bx, by] in metres and metres per frame (the time 
 camera's true position, flown at a near-constant velocity that turns with the heading; q is where
 the frame's nadir appears when cast with the estimated tilt: q = p + e, e = h tan(tilt error) being
 new in every frame. Visual odometry measures q_b - q_a (the tilt errors of both frames telescope
-instead of accumulating), and the prior on e (zero, one sigma h tan(tilt sigma)) ties q to the
-smooth p, so that the per-frame tilt errors average out along the path instead of entering it.
+instead of accumulating), and the prior on e (zero, one sigma h tan(tilt sigma)) pulls the
+smooth p to q, so that the per-frame tilt errors average out along the path instead of entering it (q
+itself is left to odometry and fixes: pulling it to the path would add the path's lag to the odometry).
 Fixes measure p (a resection solving its own attitude) or q (eq. 11, cast with the filter's tilt)
 plus b, the error the fixes share over many frames (the reference layer's georeferencing, a resection's
 attitude biased by the DEM's slope errors): a Gauss-Markov state of stationary one-sigma `bias_sigma` and
@@ -121,12 +122,16 @@ class ConstantVelocityKalman:
         x_prior, P_prior = F @ self.x + u, F @ self.P @ F.T + Q
         self.history.append((x_prior.copy(), P_prior.copy(), x_prior.copy(), P_prior.copy(), F))
         self.x, self.P = x_prior, P_prior
-        self._update(H_OFFSET, np.zeros(2), np.eye(2) * max(offset_sigma, MIN_OFFSET_SIGMA) ** 2)
+        self._update(H_OFFSET, np.zeros(2), np.eye(2) * max(offset_sigma, MIN_OFFSET_SIGMA) ** 2, path_only=True)
 
-    def _update(self, H: np.ndarray, z: np.ndarray, R: np.ndarray) -> None:
+    def _update(self, H: np.ndarray, z: np.ndarray, R: np.ndarray, path_only: bool = False) -> None:
+        """Kalman update (Joseph form, valid for any gain). `path_only`: only the path (p, v) moves, the
+        apparent position and the shared error keep what odometry and fixes made of them."""
         y = z - H @ self.x
         S = H @ self.P @ H.T + R
         K = self.P @ H.T @ np.linalg.inv(S)
+        if path_only:
+            K[Q_IDX.start:] = 0.0
         self.x = self.x + K @ y
         I_KH = np.eye(N) - K @ H
         self.P = I_KH @ self.P @ I_KH.T + K @ R @ K.T
