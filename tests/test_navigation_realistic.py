@@ -85,11 +85,11 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
     result = _run(case, tmp_path / "real.gpkg")
     filtered, vo = result.stats["filtered"], result.stats["vo_only"]
     assert result.fixes >= 0.8 * flight.frames
-    assert filtered.mean < 3.0 and filtered.max < 6.0 and filtered.mean < 0.5 * vo.mean, (filtered, vo)
+    assert filtered.mean < 3.0 and filtered.max < 6.0 and filtered.mean < 0.5 * vo.mean, (filtered, vo)  # 2.79, 2.40 m
     frames = gpd.read_file(result.output, layer="frames")
     e = np.stack([frames["x"] - frames["true_x"], frames["y"] - frames["true_y"]], axis=1)
     cov = np.stack([np.stack([frames["cov_xx"], frames["cov_xy"]], 1), np.stack([frames["cov_xy"], frames["cov_yy"]],
                                                                                  1)], 1)
     nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(cov), e)
     assert np.all(np.isclose(np.sqrt(np.linalg.eigvalsh(cov).max(axis=1)), frames["sigma_m"]))
-    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # measured: 100 %, mean NEES 1.5
+    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # measured: 100 %, NEES 1.46 (PyPI), 1.31 (Debian)
