@@ -92,4 +92,4 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
                                                                                  1)], 1)
     nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(cov), e)
     assert np.all(np.isclose(np.sqrt(np.linalg.eigvalsh(cov).max(axis=1)), frames["sigma_m"]))
-    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # measured: 100 %, NEES 1.46 (PyPI), 1.31 (Debian)
+    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # 100 %; NEES 1.46 PyPI, 1.31 Debian
