@@ -102,15 +102,44 @@ def test_similarity_deforms_less_than_projective_over_a_strip(strip, tmp_path):
     assert mu["similarity"] > mu["projective"], mu
 
 
-def test_pixel_space_mosaic_without_gps(strip, tmp_path):
-    cfg = MosaicConfig(images=strip.images_dir, output=str(tmp_path / "px.tif"), camera_file=strip.camera_json,
-                       use_gps=False, workers=1)
+def _metric_fit(mosaic: str, orthophoto: str):
+    """Similarity from the written mosaic's map coordinates to the truth orthophoto's, fitted to SIFT
+    matches between the two rasters: (scale, rotation in degrees, inlier RMS in m, inliers)."""
+    import cv2
+
+    def grey(path):
+        with rasterio.open(path) as src:
+            img = np.moveaxis(src.read([1, 2, 3]), 0, -1).astype(np.uint8)
+            return cv2.cvtColor(img, cv2.COLOR_RGB2GRAY), src.transform, src.crs
+
+    a, ta, crs = grey(mosaic)
+    b, tb, _ = grey(orthophoto)
+    sift = cv2.SIFT_create(4000)
+    ka, da = sift.detectAndCompute(a, None)
+    kb, db = sift.detectAndCompute(b, None)
+    good = [m for m, n in cv2.BFMatcher().knnMatch(da, db, k=2) if m.distance < 0.75 * n.distance]
+    pa = np.array([ta * ka[m.queryIdx].pt for m in good], np.float32)
+    pb = np.array([tb * kb[m.trainIdx].pt for m in good], np.float32)
+    M, inl = cv2.estimateAffinePartial2D(pa, pb, ransacReprojThreshold=3 * abs(tb.a), maxIters=5000)
+    inl = inl.ravel().astype(bool)
+    res = pa[inl] @ M[:, :2].T + M[:, 2] - pb[inl]
+    return (float(np.sqrt(abs(np.linalg.det(M[:, :2])))), float(np.degrees(np.arctan2(M[1, 0], M[0, 0]))),
+            float(np.sqrt((res ** 2).sum(1).mean())), int(inl.sum()), crs)
+
+
+def test_metric_mosaic_without_gps_from_the_recorded_height(strip, tmp_path):
+    """No GPS, no GCPs: the photos' recorded height scales the mosaic to metres (a local frame, no
+    CRS), turned to the recorded yaw; measured on the written raster against the truth orthophoto."""
+    cfg = MosaicConfig(images=strip.images_dir, output=str(tmp_path / "local.tif"), use_gps=False, workers=1)
     res = build_orthomosaic(cfg)
     assert res.crs is None and res.placed == 24
-    with rasterio.open(res.output) as src:
-        assert src.crs is None
-    report = json.loads(open(res.report).read())
-    assert report["crs"] is None and abs(report["gsd"] - 1.0) < 0.05
+    truth = sim.Truth.load(strip.out_dir)
+    assert abs(res.gsd / truth.frame_gsd - 1) < 0.03, (res.gsd, truth.frame_gsd)
+    scale, rotation, rms, inliers, crs = _metric_fit(res.output, strip.orthophoto)
+    assert crs is None and inliers > 100
+    assert abs(scale - 1) < 0.02, scale  # EXIF focal exact here: h / f is the scale
+    assert abs(rotation) < 1.0, rotation  # north up from the recorded yaw
+    assert rms < 1.5 * truth.frame_gsd, (rms, truth.frame_gsd)
 
 
 def test_bad_inputs_have_clear_errors(tmp_path, flight):

@@ -235,14 +235,15 @@ def terrain_cell(W: Dict[int, np.ndarray], cam: Camera) -> float:
 
 def anchor(chain, priors, frames, cam: Camera) -> Optional[np.ndarray]:
     """Similarity taking a chained segment to the ground: fit to GPS (2+ positions), or one GPS
-    position plus recorded yaw and altitude, or identity (pixel space) without GPS."""
+    position plus recorded yaw and altitude; without GPS, metres from the recorded height (a local
+    frame, no CRS), else identity (pixel space)."""
     pts = [(transforms.apply(chain[p.frame], np.array([p.uv]))[0], p.xy) for p in priors if p.frame in chain]
     if len(pts) >= 2:
         src, dst = np.array([a for a, _ in pts]), np.array([b for _, b in pts])
         if np.ptp(dst, axis=0).max() > 1e-6:
             return transforms.similarity_lsq(src, dst)
     if not pts:
-        return np.eye(3)
+        return metric_anchor(chain, frames, cam)
     k = priors[0].frame
     f = frames[k]
     if f.height is None or f.meta.yaw is None:
@@ -255,6 +256,21 @@ def anchor(chain, priors, frames, cam: Camera) -> Optional[np.ndarray]:
     c = transforms.apply(A @ chain[k], np.array([priors[0].uv]))[0]
     A[:2, 2] += np.asarray(priors[0].xy) - c
     return A
+
+
+def metric_anchor(chain, frames, cam: Camera) -> np.ndarray:
+    """Without GPS or GCPs: the chain's pixels scaled to metres by the frames' median recorded height
+    (h / f at nadir) and turned to the recorded yaw of the first such frame, so the mosaic is metric
+    in a local frame; identity (pixel units) when no frame records a height. The scale is only as
+    good as the EXIF focal length: with no ground distance known, f and h cannot be told apart."""
+    known = [k for k in chain if frames[k].height]
+    if not known:
+        return np.eye(3)
+    s = float(np.median([frames[k].height for k in known])) / cam.fx
+    k = known[0]
+    h = math.radians(frames[k].meta.yaw or 0.0)
+    R = np.array([[s * math.cos(h), s * math.sin(h), 0], [-s * math.sin(h), s * math.cos(h), 0], [0, 0, 1.0]])
+    return R @ placement.flip(cam.cx, cam.cy) @ np.linalg.inv(chain[k])
 
 
 def gcp_residuals(gcps: List[FrameGcp], W: Dict[int, np.ndarray], surface: Dict[int, placement.SurfaceProjection],
