@@ -502,8 +502,8 @@
             <translation>Précision des observations de points d'appui en mètres (leur poids face au GPS et aux appariements).</translation>
         </message>
         <message>
-            <source>Anchor the mosaic with the photos' GPS; off: GCPs only, or a mosaic in pixel space without CRS.</source>
-            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d'appui seuls, ou mosaïque en espace pixel sans SCR.</translation>
+            <source>Anchor the mosaic with the photos' GPS; off: GCPs only, or without GCPs a mosaic in metres from the recorded height, in a local frame without CRS (pixel units without a height).</source>
+            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d'appui seuls, ou, sans points d'appui, une mosaïque en mètres d'après la hauteur enregistrée, dans un repère local sans SCR (en pixels sans hauteur).</translation>
         </message>
         <message>
             <source>Estimate camera tilt</source>
@@ -1697,8 +1697,8 @@
             <translation>Tous les fichiers (*.*)</translation>
         </message>
         <message>
-            <source>Anchor the mosaic with the photos' GPS; off: GCPs only, or a mosaic in pixel space without CRS.</source>
-            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d'appui seuls, ou mosaïque en espace pixel sans SCR.</translation>
+            <source>Anchor the mosaic with the photos' GPS; off: GCPs only, or without GCPs a mosaic in metres from the recorded height, in a local frame without CRS (pixel units without a height).</source>
+            <translation>Ancrer la mosaïque sur le GPS des photos ; désactivé : points d'appui seuls, ou, sans points d'appui, une mosaïque en mètres d'après la hauteur enregistrée, dans un repère local sans SCR (en pixels sans hauteur).</translation>
         </message>
         <message>
             <source>Blending</source>

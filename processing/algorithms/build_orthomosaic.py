@@ -94,7 +94,8 @@ class BuildOrthomosaic(UavAlgorithm):
         "affine adds shear, projective models tilt but drifts. Only similarity is refined globally: with "
         "affine or projective the frames are chained only, and GLOBAL_REFINEMENT, ESTIMATE_TILT and TERRAIN "
         "are ignored (with a warning).",
-        "USE_GPS": "Anchor the mosaic with the photos' GPS; off: GCPs only, or a mosaic in pixel space without CRS.",
+        "USE_GPS": "Anchor the mosaic with the photos' GPS; off: GCPs only, or without GCPs a mosaic in metres "
+                   "from the recorded height, in a local frame without CRS (pixel units without a height).",
         "GCPS": "Optional GCPs observed in the photos (ODM gcp_list.txt with an optional 8th column 'check', "
         "or a point layer file naming the photo in the fields image, pixel_x, pixel_y, name, role): weighted "
         "constraints of the refinement, so a flight without GPS comes out georeferenced; checkpoints are held "
