@@ -54,13 +54,16 @@ class DemSampler:
 
 def finish_geotiff(path: Path, overviews: bool = True, cog: bool = False, workers: int = 1) -> None:
     """Internal overviews (average, down to 256 px) and, with `cog`, a Cloud-Optimized copy in place
-    (deflate with predictor kept): the last steps of every GeoTIFF we deliver, on its temporary name."""
+    (deflate with predictor kept): the last steps of every GeoTIFF we deliver, on its temporary name.
+    Overviews are deflated at level 1 like the full resolution (GDAL's default 6 doubles their cost for
+    about 1 % less size)."""
     import rasterio
     from rasterio.enums import Resampling
 
     path = Path(path)
     if overviews:
-        with rasterio.Env(GDAL_NUM_THREADS=str(max(1, workers))), rasterio.open(path, "r+") as dst:
+        with rasterio.Env(GDAL_NUM_THREADS=str(max(1, workers)), ZLEVEL_OVERVIEW="1"), \
+                rasterio.open(path, "r+") as dst:
             levels = [2 ** k for k in range(1, 8) if max(dst.width, dst.height) / 2 ** k >= 256]
             if levels:
                 dst.build_overviews(levels, Resampling.average)

@@ -9,7 +9,7 @@ from collections import OrderedDict, deque
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Optional, Sequence
+from typing import TYPE_CHECKING, Dict, Optional, Sequence
 
 import cv2
 import numpy as np
@@ -17,7 +17,7 @@ import numpy as np
 from . import transforms
 from ..camera.model import Camera
 from .blend import FeatherBlend, MultiBandBlend, bands_for, feather_weight, margin_rows
-from .features import THUMB, read_rgb
+from .features import THUMB, decode_factor, read_rgb
 from .gains import GAINS, Overlap, Photometry, estimate_photometry, radius2
 from .seams import SeamFrame, SeamOptions, above_ground, nearest_labels, neighbour_pairs, poly_mask, seam_factor
 from .seams import seam_labels as seam_grid
@@ -242,17 +242,43 @@ def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, pho
 
 
 def _factor(camera: Camera, phot: Photometry, k: int, mu: np.ndarray, mv: np.ndarray) -> np.ndarray:
-    """Compensation factors (h x w x 3) of frame k at raw pixels (mu, mv)."""
+    """Compensation factors (h x w x 3, or one per channel without falloff) of frame k at raw pixels (mu, mv)."""
+    a, b = phot.falloff
+    if a == 0.0 and b == 0.0:  # the radii are not needed: the frame's gains alone
+        return phot.gains[k].astype(np.float32)
     return phot.correction(k, radius2(mu, mv, camera.cx, camera.cy, camera.width, camera.height))
 
 
-class _FrameCache:
-    """Bounded, thread-safe LRU of decoded frames, optionally shrunk `shrink` times (memory stays
-    flat as the survey grows)."""
+def frame_reductions(frames: Sequence[PlacedFrame], camera: Camera) -> Dict[str, int]:
+    """Decode reduction (1, 2, 4, 8) of each frame for the output grid: the frame pixels one output
+    pixel spans along its finest direction, at the frame's corners and centre (tilted frames vary).
+    At the frames' own GSD it is 1 (full decode); at a coarser output GSD the JPEG is decoded smaller."""
+    pts = np.r_[frame_outline(camera, 1), [[camera.cx, camera.cy]]]
+    out = {}
+    for fr in frames:
+        span = min(_frame_px_per_output_px(fr.to_mosaic, p) for p in pts)
+        out[fr.path] = decode_factor(span)
+    return out
 
-    def __init__(self, size: int = 16, shrink: int = 1) -> None:
+
+def _frame_px_per_output_px(H: np.ndarray, p: np.ndarray) -> float:
+    """Frame pixels per output pixel along the direction where the frame is sampled most finely, at `p`:
+    the inverse of the largest singular value of the Jacobian of H (frame -> output) there."""
+    x, y = p
+    w = H[2, 0] * x + H[2, 1] * y + H[2, 2]
+    u, v = (H[0, 0] * x + H[0, 1] * y + H[0, 2]) / w, (H[1, 0] * x + H[1, 1] * y + H[1, 2]) / w
+    J = np.array([[H[0, 0] - u * H[2, 0], H[0, 1] - u * H[2, 1]], [H[1, 0] - v * H[2, 0], H[1, 1] - v * H[2, 1]]]) / w
+    return float(1.0 / np.linalg.svd(J, compute_uv=False)[0])
+
+
+class _FrameCache:
+    """Bounded, thread-safe LRU of decoded frames (memory stays flat as the survey grows), shrunk
+    `shrink` times, or decoded at 1/`reduce[path]` (see `frame_reductions`)."""
+
+    def __init__(self, size: int = 16, shrink: int = 1, reduce: Optional[Dict[str, int]] = None) -> None:
         self.size = size
         self.shrink = shrink
+        self.reduce = reduce or {}
         self.items: "OrderedDict[str, np.ndarray]" = OrderedDict()
         self.lock = threading.Lock()
 
@@ -261,10 +287,11 @@ class _FrameCache:
             if path in self.items:
                 self.items.move_to_end(path)
                 return self.items[path]
-            img = read_rgb(path)
-            if self.shrink > 1:
+            d = self.reduce.get(path, decode_factor(self.shrink))
+            img = read_rgb(path, d)
+            if self.shrink > d:
                 h, w = img.shape[:2]
-                img = cv2.resize(img, (max(1, round(w / self.shrink)), max(1, round(h / self.shrink))),
+                img = cv2.resize(img, (max(1, round(w * d / self.shrink)), max(1, round(h * d / self.shrink))),
                                  interpolation=cv2.INTER_AREA)
             self.items[path] = img
             if len(self.items) > self.size:
@@ -322,7 +349,7 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
     phot = photometry_for(frames, camera, sg, gains)
     labels, f = seam_labels(frames, camera, sg, phot, seams), sg.f
     mon.step(0.1)
-    cache = _FrameCache()
+    cache = _FrameCache(reduce=frame_reductions(frames, camera))
     profile = dict(driver="GTiff", width=grid.cols, height=grid.rows, count=4, dtype="uint8",
                    transform=grid.affine, tiled=True, blockxsize=512, blockysize=512, compress="deflate",
                    predictor=2, zlevel=1, photometric="RGB", BIGTIFF="IF_SAFER", num_threads=str(max(1, workers)))
@@ -424,5 +451,10 @@ def _sample(camera: Camera, fr: PlacedFrame, grid: OutputGrid, r0: int, r1: int,
     raw pixels sampled through `camera`, and where they fall inside the frame (float32 0/1)."""
     mu, mv = _source_maps(camera, fr, grid, r0, r1, c0, c1)
     valid = ((mu >= 0) & (mv >= 0) & (mu <= camera.width - 1) & (mv <= camera.height - 1)).astype(np.float32)
-    px = cv2.remap(cache.get(fr.path), mu, mv, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE).astype(np.float32)
-    return px * _factor(camera, phot, fr.index, mu, mv), valid
+    img = cache.get(fr.path)
+    su, sv = mu, mv
+    if img.shape[1] != camera.width or img.shape[0] != camera.height:  # decoded at reduced size
+        sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
+        su, sv = (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5
+    px = cv2.remap(img, su, sv, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    return np.multiply(px, _factor(camera, phot, fr.index, mu, mv), dtype=np.float32), valid

@@ -53,8 +53,19 @@ def working_scale(width: int, height: int, megapixels: float) -> float:
     return min(1.0, math.sqrt(megapixels * 1e6 / (width * height)))
 
 
-def read_rgb(path: str) -> np.ndarray:
-    img = cv2.imread(path, cv2.IMREAD_COLOR)
+REDUCED_COLOR = {1: cv2.IMREAD_COLOR, 2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4,
+                 8: cv2.IMREAD_REDUCED_COLOR_8}
+
+
+def decode_factor(shrink: float) -> int:
+    """The largest JPEG decode reduction (1, 2, 4 or 8) not beyond `shrink` (frame pixels per sample)."""
+    return max(d for d in REDUCED_COLOR if d <= max(1.0, shrink))
+
+
+def read_rgb(path: str, reduce: int = 1) -> np.ndarray:
+    """RGB pixels of a photo, decoded at 1/`reduce` of its size (1, 2, 4 or 8: JPEGs are scaled in the
+    DCT, several times faster than a full decode and a resize, and box-filtered as well)."""
+    img = cv2.imread(path, REDUCED_COLOR[reduce])
     if img is None:
         raise FileFormatError(f"{path}: cannot be decoded as an image")
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
