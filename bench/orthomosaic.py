@@ -1,7 +1,8 @@
 """Speed, memory and accuracy of build_orthomosaic against OpenCV's stitcher (SCANS mode), same run.
 
     python bench/orthomosaic.py                 # 42 frames of 1600x1200, ours vs cv2.Stitcher
-    python bench/orthomosaic.py --scale 50 100 200   # time and peak memory as the survey grows
+    python bench/orthomosaic.py --frames 40 --qgis   # also end to end through qgis_process.bin
+    python bench/orthomosaic.py --scale 100 300 1000 # time and peak memory as the survey grows (640x480, 10 lines)
     python bench/orthomosaic.py --parallax      # dense tall buildings: disparity stage on vs off
 
 Prints figures; asserts nothing. Each measured run is a child process so peak RSS is its own.
@@ -42,6 +43,8 @@ def _child(code: str, *args: str) -> dict:
     res["wall_s"] = wall
     return res
 
+
+QGIS_PROCESS = "/usr/bin/qgis_process.bin"
 
 SIMULATE = """
 import json, sys
@@ -92,6 +95,43 @@ def flight(cache: Path, lines: int, per_line: int, name: str = "", **scene) -> P
     return d
 
 
+def through_qgis(flight_dir: Path, images: Path, repeats: int) -> list:
+    """Wall seconds of `qgis_process run uavmosaic:build_orthomosaic` (startup included), `repeats` times."""
+    work = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-qgis-"))
+    (work / "runtime").mkdir(mode=0o700)
+    env = {**os.environ, "QGIS_PLUGINPATH": _package_path(), "QGIS_CUSTOM_CONFIG_PATH": str(work / "profile"),
+           "XDG_RUNTIME_DIR": str(work / "runtime"), "QT_QPA_PLATFORM": "offscreen", "PYTHONNOUSERSITE": "1"}
+    subprocess.run([QGIS_PROCESS, "plugins", "enable", "uavmosaic"], env=env, check=True, capture_output=True)
+    times = []
+    for k in range(repeats):
+        t = time.perf_counter()
+        done = subprocess.run([QGIS_PROCESS, "run", "uavmosaic:build_orthomosaic", "--", f"INPUT={images}",
+                               f"CAMERA={flight_dir / 'truth' / 'camera.json'}", f"OUTPUT={work / f'q{k}.tif'}"],
+                              env=env, capture_output=True, text=True)
+        times.append(time.perf_counter() - t if done.returncode == 0 else float("nan"))
+        if done.returncode != 0:
+            print("qgis_process failed: " + (done.stderr.strip().splitlines() or ["?"])[-1])
+    return times
+
+
+def scale(cache: Path, counts: list, size: tuple) -> None:
+    """Time and peak memory from the smallest to the largest survey: 10 lines of n / 10 photos of `size`."""
+    print(f"scale: 10 lines, photos {size[0]}x{size[1]}, no water; each run a fresh process")
+    print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'s/frame':>8} {'x first':>8} {'peak MB':>8}  stages (s)")
+    first = None
+    for n in counts:
+        d = flight(cache, 10, max(1, n // 10), f"_{size[0]}x{size[1]}", width=size[0], height=size[1])
+        r = _child(OURS, str(d), str(d / "bench.tif"), str(d / "images"))
+        if "error" in r:
+            print(f"{n:>7} failed: {r['error']}")
+            continue
+        per = r["seconds"] / r["placed"]
+        first = first or per
+        stages = ", ".join(f"{k} {v:.1f}" for k, v in r["timings"].items())
+        print(f"{r['placed']:>7} {r['seconds']:>8.1f} {1 / per:>9.2f} {per:>8.3f} {per / first:>8.2f} "
+              f"{r['peak_mb']:>8.0f}  {stages}", flush=True)
+
+
 def parallax(cache: Path) -> None:
     """Disparity stage (parallax-aware verification + filter) on vs off, same frames, same run."""
     print(f"{'seed':>4} {'disparity':>9} {'refinement':>10} {'placed':>6} {'relative GSD':>12} {'absolute m':>10}")
@@ -113,6 +153,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench"))
     ap.add_argument("--scale", nargs="*", type=int, help="frame counts for the growth table")
+    ap.add_argument("--scale-size", default="640x480", help="photo size of the scale flights (WxH)")
+    ap.add_argument("--qgis", type=int, default=0, metavar="N",
+                    help="also run N times end to end through qgis_process.bin (startup included)")
     ap.add_argument("--no-stitcher", action="store_true")
     ap.add_argument("--parallax", action="store_true",
                     help="flat town of 300 buildings up to 24 m (30%% of the 80 m flying height), seeds 1-3")
@@ -125,14 +168,7 @@ def main() -> None:
         parallax(cache)
         return
     if a.scale:
-        print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'peak MB':>8}")
-        for n in a.scale:
-            d = flight(cache, 4, max(1, n // 4))
-            r = _child(OURS, str(d), str(d / "bench.tif"), str(d / "images"))
-            if "error" in r:
-                print(f"{n:>7} failed: {r['error']}")
-                continue
-            print(f"{r['placed']:>7} {r['seconds']:>8.1f} {r['placed'] / r['seconds']:>9.2f} {r['peak_mb']:>8.0f}")
+        scale(cache, a.scale, tuple(int(v) for v in a.scale_size.lower().split("x")))
         return
     d = flight(cache, 3, 14)
     subset = cache / f"subset_{a.frames}"
@@ -149,6 +185,9 @@ def main() -> None:
     print("  stages (s): " + ", ".join(f"{k} {v:.1f}" for k, v in ours["timings"].items()))
     print(f"  accuracy: relative {ours['relative_gsd']:.2f} GSD, absolute {ours['absolute_m']:.2f} m "
           f"(GPS only {ours['gps_only_m']:.2f} m)")
+    qgis = through_qgis(d, subset, a.qgis) if a.qgis else []
+    for k, q in enumerate(qgis):
+        print(f"qgis_process run {k + 1}: {a.frames} frames in {q:.1f} s = {a.frames / q:.2f} photos/s (startup included)")
     if a.no_stitcher:
         return
     st = _child(STITCHER, str(subset))
@@ -160,6 +199,9 @@ def main() -> None:
     print(f"cv2.Stitcher (SCANS): {st['frames']} frames in {st['seconds']:.1f} s = {sfps:.2f} frames/s, "
           f"peak {st['peak_mb']:.0f} MB, {ok}")
     print(f"throughput ratio ours / stitcher: {fps / sfps:.2f}x")
+    if qgis:
+        best = min(qgis)
+        print(f"throughput ratio qgis_process (best of {len(qgis)}) / stitcher: {st['seconds'] / best:.2f}x")
 
 
 if __name__ == "__main__":
