@@ -17,6 +17,7 @@ class Requirement(NamedTuple):
 REQUIREMENTS: Tuple[Requirement, ...] = (
     Requirement("numpy", "python3-numpy", "numpy"),
     Requirement("scipy", "python3-scipy", "scipy"),
+    Requirement("threadpoolctl", "python3-threadpoolctl", "threadpoolctl"),
     Requirement("cv2", "python3-opencv", "opencv-python-headless"),
     Requirement("rasterio", "python3-rasterio", "rasterio"),
     Requirement("pyproj", "python3-pyproj", "pyproj"),

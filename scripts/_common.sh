@@ -4,7 +4,7 @@
 UAVMOSAIC_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 QGIS_PROCESS=/usr/bin/qgis_process.bin
 DEBIAN_PACKAGES=(qgis python3-qgis qgis-providers python3-opencv python3-rasterio python3-shapely
-  python3-geopandas python3-pyproj python3-pil python3-scipy python3-matplotlib python3-dask python3-distributed python3-pytest xvfb
+  python3-geopandas python3-pyproj python3-pil python3-scipy python3-threadpoolctl python3-matplotlib python3-dask python3-distributed python3-pytest xvfb
   qttools5-dev-tools pyqt5-dev-tools)
 
 log() { printf '[uavmosaic] %s\n' "$*" >&2; }

@@ -17,6 +17,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 from scipy import sparse
 from scipy.sparse.linalg import spsolve
+from threadpoolctl import threadpool_limits
 
 from ..camera.model import Camera
 from . import terrain
@@ -79,6 +80,14 @@ def _fd_jacobian(residual, q: np.ndarray, r0: np.ndarray, eps: np.ndarray, frame
             cols.append(frame_cols * k + p_)
             vals.append(d[:, comp])
     return rows, cols, vals
+
+
+def _spsolve(N, b):
+    """Sparse solve on one BLAS thread: SuperLU's small dense kernels gain nothing from threads, and on
+    a busy machine (load 16 on 2 cores) Debian's OpenBLAS threads made each solve 0.2 -> 9 s; at load 5
+    one thread and two take the same time."""
+    with threadpool_limits(1, "blas"):
+        return spsolve(N, b)
 
 
 def _irls_weights(r: np.ndarray, robust_scale: float) -> np.ndarray:
@@ -376,7 +385,7 @@ def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn
         A, r = _pose_system(pb, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
         N = (A.T @ A).tocsc()
         N = N + sparse.diags(N.diagonal() * 1e-6 + 1e-12)
-        step = spsolve(N, -(A.T @ r))
+        step = _spsolve(N, -(A.T @ r))
         dq = step[:k * nf].reshape(nf, k)
         q = q + dq
         zn = zn + step[k * nf:n_geo]
@@ -397,7 +406,7 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     n = state.normal.shape[0]
     E = np.zeros((n, n_theta))
     E[n - n_theta + np.arange(n_theta), np.arange(n_theta)] = 1.0
-    cov = spsolve(state.normal, sparse.csc_matrix(E))
+    cov = _spsolve(state.normal, sparse.csc_matrix(E))
     cov = cov.toarray() if sparse.issparse(cov) else np.asarray(cov).reshape(n, n_theta)
     return np.sqrt(np.abs(np.diag(cov[n - n_theta:])))
 
