@@ -51,9 +51,13 @@ class FeatherBlend:
         self.wsum[row:row + h, col:col + w] += weight
 
     def result(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The blended strip (once: it is computed in place over the accumulator) and its coverage."""
         ok = self.wsum > 1e-6
-        rgb = np.clip(self.acc / np.maximum(self.wsum, 1e-6)[..., None] + 0.5, 0, 255).astype(np.uint8)
-        return rgb, ok
+        rgb = self.acc
+        rgb /= np.maximum(self.wsum, 1e-6)[..., None]
+        rgb += 0.5
+        np.clip(rgb, 0, 255, out=rgb)
+        return rgb.astype(np.uint8), ok
 
 
 class MultiBandBlend:
