@@ -3,8 +3,9 @@
     python bench/live.py                      # 2 x 12 frames of 1600x1200 at 0.6 MP, SIFT and ORB
     python bench/live.py --memory 300         # RSS after every photo over a 300-photo run
 
-Latency is add_photo (features, matching, placement, preview tile and footprints) per photo, with the
-feature extraction alone beside it. Sustained rate: run_live on a folder filled at once (watcher
+Latency is one photo through receive + read_photo + register (features, reduced copy, matching,
+placement, preview tile and footprints) on one thread, with its CPU time, the two halves, and the
+feature extraction alone beside it (same run: the ratio is what survives a busy machine). Sustained rate: run_live on a folder filled at once (watcher
 included), photos over the time from start to the last preview update. The memory run feeds the
 simulated photos again and again in order (simulating 300 frames of this size takes ~4 s each), so every
 photo adds its features, pairs and tile as a new frame would.
@@ -59,19 +60,29 @@ def latency(images: Path, method: str, out: Path) -> None:
     cfg = MosaicConfig(images=str(images), output=str(out / f"{method}.tif"), method=method, workers=1)
     lcfg = live.LiveConfig(cfg, refine_every=10)
     state = live.LiveState()
-    total, feat = [], []
+    total, cpu, read, reg, feat = [], [], [], [], []
     for p in sorted(images.iterdir()):
-        t = time.perf_counter()
-        live.add_photo(lcfg, state, p)
-        total.append(time.perf_counter() - t)
+        t, c = time.perf_counter(), time.process_time()
+        frame = live.receive(lcfg, state, p)
+        got = live.read_photo(lcfg, state.camera, frame)
+        t1 = time.perf_counter()
+        live.register(lcfg, state, frame.index, *got)
+        t2 = time.perf_counter()
+        total.append(t2 - t)
+        cpu.append(time.process_time() - c)
+        read.append(t1 - t)
+        reg.append(t2 - t1)
         t = time.perf_counter()
         extract(str(p), state.camera, method, cfg.megapixels, cfg.max_keypoints)
         feat.append(time.perf_counter() - t)
-    steady = total[3:]  # after the seed
+    live.remove_reduced(lcfg.preview_path)
+    steady = slice(3, None)  # after the seed
     print(f"{method}: {len(total)} photos, placed {len(state.ground)}, refinements {state.refinements}; "
-          f"per photo into the preview median {_pct(steady, 50):.3f} s, p90 {_pct(steady, 90):.3f} s, "
-          f"max {max(steady):.3f} s; features alone median {_pct(feat, 50):.3f} s "
-          f"(ratio preview/features {_pct(steady, 50) / _pct(feat, 50):.2f})")
+          f"per photo into the preview median {_pct(total[steady], 50):.3f} s, p90 {_pct(total[steady], 90):.3f} s, "
+          f"max {max(total[steady]):.3f} s, CPU median {_pct(cpu[steady], 50):.3f} s "
+          f"(read: features + reduced copy {_pct(read[steady], 50):.3f} s, register: match + place + tile + "
+          f"footprints {_pct(reg[steady], 50):.3f} s); features alone median {_pct(feat, 50):.3f} s "
+          f"(ratio preview/features {_pct(total[steady], 50) / _pct(feat, 50):.2f})")
 
 
 def sustained(images: Path, method: str, out: Path) -> None:
@@ -88,8 +99,44 @@ def sustained(images: Path, method: str, out: Path) -> None:
                         on_update=lambda s: stamps.append(time.perf_counter()))
     t_end = time.perf_counter()
     n = len(stamps)
-    print(f"{method}: sustained {n / (stamps[-1] - t0):.2f} photos/s over {n} photos (watcher + preview); "
+    print(f"{method}: sustained {n / (stamps[-1] - t0):.2f} photos/s over {n} photos (watcher + preview, "
+          f"{cfg.workers} reading threads); "
           f"final batch stages {t_end - stamps[-1] - 1.0:.1f} s; placed {res.mosaic.placed}, skipped {res.mosaic.skipped}")
+
+
+def paced(images: Path, method: str, out: Path, rate: float) -> None:
+    """Photos delivered at `rate` per second by a thread (written as .part, renamed): does the preview
+    keep up, and how long from a photo's arrival to its tile (queueing included)."""
+    import threading
+
+    from uavmosaic.core.mosaic import live
+    from uavmosaic.core.mosaic.config import MosaicConfig
+
+    inbox = out / f"paced_{method}"
+    shutil.rmtree(inbox, ignore_errors=True)
+    inbox.mkdir()
+    photos = sorted(images.iterdir())
+    sent = []
+
+    def feed() -> None:
+        for p in photos:
+            part = inbox / (p.name + ".part")
+            shutil.copyfile(p, part)
+            part.rename(inbox / p.name)
+            sent.append(time.perf_counter())
+            time.sleep(1.0 / rate)
+
+    cfg = MosaicConfig(images=str(inbox), output=str(out / f"paced_{method}.tif"), method=method, workers=2)
+    stamps = []
+    thread = threading.Thread(target=feed, daemon=True)
+    thread.start()
+    res = live.run_live(live.LiveConfig(cfg, idle_timeout_s=1.0, stable_s=0.05, poll_s=0.05),
+                        on_update=lambda s: stamps.append(time.perf_counter()))
+    thread.join()
+    lat = res.latencies
+    print(f"{method}: fed at {rate:g} photos/s: {len(stamps)} photos into the preview at "
+          f"{(len(stamps) - 1) / (stamps[-1] - sent[0]):.2f} photos/s; arrival -> tile median {_pct(lat, 50):.2f} s, "
+          f"p90 {_pct(lat, 90):.2f} s, last {lat[-1]:.2f} s (stable time 0.05 s included)")
 
 
 def memory(images: Path, count: int, method: str, out: Path) -> None:
@@ -115,6 +162,7 @@ def main() -> None:
     ap.add_argument("--lines", type=int, default=2)
     ap.add_argument("--per-line", type=int, default=12)
     ap.add_argument("--methods", nargs="+", default=["sift", "orb"])
+    ap.add_argument("--rate", type=float, default=3.0, help="photos/s of the paced feed (0: none)")
     ap.add_argument("--memory", type=int, default=0, help="photos of the memory run (0: none)")
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-live"))
     args = ap.parse_args()
@@ -126,6 +174,8 @@ def main() -> None:
     for method in args.methods:
         latency(images, method, out)
         sustained(images, method, out)
+        if args.rate:
+            paced(images, method, out, args.rate)
     if args.memory:
         memory(images, args.memory, args.methods[-1], out)
     shutil.rmtree(out, ignore_errors=True)

@@ -5,12 +5,15 @@ and the GPS-near earlier frames (matching.build_index / match_pair), placement b
 neighbour (as placement.incremental), and the preview tile of its area (preview.Preview over
 composite.composite). Every `refine_every` placed frames the batch placement (solve.place_frames) refines
 all frames and the tiles of frames that moved are re-composited. A frame without a placed neighbour waits
-and is placed when a later frame links it. At the end (no photo for `idle_timeout_s`, or cancel) the batch
+and is placed when a later frame links it. The per-photo reading (features, the reduced copy the preview
+tiles are sampled from) runs on `workers` threads ahead of the in-order registration. At the end (no photo for `idle_timeout_s`, or cancel) the batch
 stages run on the photos received, so the final mosaic, footprints and report are build_orthomosaic's."""
 from __future__ import annotations
 
 import logging
 import time
+from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
@@ -21,7 +24,7 @@ from . import layers
 from . import placement
 from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
-from ..errors import InputError, RegistrationError
+from ..errors import FileFormatError, InputError, RegistrationError
 from ..geo import from_lonlat, utm_crs
 from ..io.watch import FolderWatcher
 from ..progress import Monitor, as_monitor
@@ -30,7 +33,7 @@ from .features import Features, extract
 from .frames import Frame, Survey, frame_reason, load_survey, off_nadir_deg, read_frame_meta
 from .matching import MatchConfig, PairMatch, build_index, match_pair
 from .pipeline import TILTED_DEG, MosaicResult, compose, extract_features, match_frames, write_layers
-from .preview import Preview
+from .preview import Preview, reduce_photo, reduced_path, remove_reduced
 from .report import run_report
 from .solve import anchor, gcp_observations, gcp_residuals, place_frames
 
@@ -108,6 +111,7 @@ class LiveState:
     refinements: int = 0
     since_refine: int = 0
     preview: Optional[Preview] = None
+    small: Dict[int, str] = field(default_factory=dict)  # reduced copies of the photos (preview tiles)
     stale: List[int] = field(default_factory=list)  # placed frames whose tiles a refinement left behind
     latencies: List[float] = field(default_factory=list)
 
@@ -160,7 +164,7 @@ def _new_frame(cfg: MosaicConfig, state: LiveState, path: Path) -> Frame:
 def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
     """Earlier usable frames to match frame k with: the last `neighbours` to arrive, plus the
     `neighbours` nearest by GPS within overlap reach (other flight lines), as pairs_to_match."""
-    usable = [i for i in range(k) if i not in state.reasons]
+    usable = [i for i in range(k) if state.feats[i] is not None]
     recent = usable[-cfg.neighbours:]
     f, cam = state.frames[k], state.camera
     if f.xy is None or not f.height:
@@ -259,30 +263,45 @@ def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refres
     if state.preview is None:
         scales = [placement.local_scale_heading(W, state.camera.cx, state.camera.cy)[0] for W in ground.values()]
         state.preview = Preview(lcfg.preview_path, state.camera, float(np.median(scales)) * lcfg.preview_factor,
-                                state.crs.to_wkt() if state.crs is not None else None)
+                                state.crs.to_wkt() if state.crs is not None else None, lcfg.preview_factor)
     state.stale = [k for k in state.stale if k in ground and k not in ks]
     todo = [k for k in ks if k in ground and state.preview.moved(k, ground[k])] + state.stale[:refresh]
     state.stale = state.stale[refresh:]
-    state.preview.update(todo, ground, {f.index: f.path for f in state.frames})
+    state.preview.update(todo, ground, state.small)
     reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
     layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
                             state.pairs, state.preview.crs_wkt)
 
 
-def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
-    """Register one arrived photo (and the waiting frames it links); returns the frames placed."""
+def receive(lcfg: LiveConfig, state: LiveState, path: Path) -> Frame:
+    """The frame of an arrived photo, appended in arrival order (a read problem becomes its reason)."""
     cfg = lcfg.mosaic
     frame = _new_frame(cfg, state, path)
-    k = frame.index
     state.frames.append(frame)
     state.feats.append(None)
     if not frame.usable:
-        state.reasons[k] = frame.skip_reason
+        state.reasons[frame.index] = frame.skip_reason
         log.warning("%s skipped: %s", frame.name, frame.skip_reason)
-        return []
-    if state.camera is None:
+    elif state.camera is None:
         state.camera = resolve_camera(frame.meta, cfg.camera_file, cfg.hfov_deg)
-    state.feats[k] = extract(frame.path, state.camera, cfg.method, cfg.megapixels, cfg.max_keypoints)
+    return frame
+
+
+def read_photo(lcfg: LiveConfig, camera: Camera, frame: Frame) -> Tuple[Features, str]:
+    """Features at the registration resolution and the reduced copy for the preview tiles: the work on
+    one photo that needs no other frame (so it runs ahead, on worker threads)."""
+    cfg = lcfg.mosaic
+    feats = extract(frame.path, camera, cfg.method, cfg.megapixels, cfg.max_keypoints)
+    small = reduce_photo(frame.path, camera, lcfg.preview_factor, reduced_path(lcfg.preview_path, frame.index))
+    return feats, str(small)
+
+
+def register(lcfg: LiveConfig, state: LiveState, k: int, feats: Features, small: str) -> List[int]:
+    """Match frame k with its candidates, place it (and the waiting frames it links) and update the
+    preview; returns the frames placed."""
+    cfg = lcfg.mosaic
+    state.feats[k] = feats
+    state.small[k] = small
     _match_new(cfg, state, k)
     before = set(state.waiting) - {k}
     placed = _chain_waiting(state) if state.ground else _seed(cfg, state, k)
@@ -296,6 +315,14 @@ def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
         _refine(lcfg, state)
     update_preview(lcfg, state, placed, lcfg.refresh_per_photo)
     return placed
+
+
+def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
+    """Register one arrived photo (and the waiting frames it links); returns the frames placed."""
+    frame = receive(lcfg, state, path)
+    if not frame.usable:
+        return []
+    return register(lcfg, state, frame.index, *read_photo(lcfg, state.camera, frame))
 
 
 def _read_survey(cfg: MosaicConfig, paths: Sequence[str]):
@@ -360,6 +387,22 @@ def _write_report(report, path: Path, live: dict) -> None:
         tmp.write_text(json.dumps(doc, indent=1), encoding="utf-8")
 
 
+def _register_next(lcfg: LiveConfig, state: LiveState, item: Tuple[Frame, float, Optional[Future]],
+                   clock: Callable[[], float], on_update: Optional[Callable[[LiveStatus], None]]) -> None:
+    """Register the next photo in arrival order once read (a photo that cannot be read is skipped);
+    its latency runs from its arrival to its preview tile."""
+    frame, arrived, future = item
+    if future is not None:
+        try:
+            register(lcfg, state, frame.index, *future.result())
+        except FileFormatError as exc:
+            state.reasons[frame.index] = str(exc)
+            log.warning("%s skipped: %s", frame.name, exc)
+        state.latencies.append(clock() - arrived)
+    if on_update is not None:
+        on_update(state.status(frame.name))
+
+
 def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
              on_update: Optional[Callable[[LiveStatus], None]] = None,
              clock: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep) -> LiveResult:
@@ -371,26 +414,32 @@ def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
         log.warning(message)
     watcher = FolderWatcher(Path(cfg.images), lcfg.stable_s)
     state = LiveState()
+    queue: deque = deque()  # (frame, arrival time, future of read_photo or None), in arrival order
     last = clock()
-    while not mon.cancelled():
-        arrived = watcher.poll(clock())
-        state.ignored.extend((p.name, r) for p, r in arrived.skipped)
-        for path in arrived.photos:
-            t0 = clock()
-            add_photo(lcfg, state, path)
-            state.latencies.append(clock() - t0)
-            if on_update is not None:
-                on_update(state.status(path.name))
-            if mon.cancelled():
+    pool = ThreadPoolExecutor(max(1, cfg.workers), thread_name_prefix="live-read")
+    try:
+        while not mon.cancelled():
+            arrived = watcher.poll(clock())
+            state.ignored.extend((p.name, r) for p, r in arrived.skipped)
+            for path in arrived.photos:
+                frame = receive(lcfg, state, path)
+                future = pool.submit(read_photo, lcfg, state.camera, frame) if frame.usable else None
+                queue.append((frame, clock(), future))
+            while queue and (queue[0][2] is None or queue[0][2].done()) and not mon.cancelled():
+                _register_next(lcfg, state, queue.popleft(), clock, on_update)
+            if arrived.photos or watcher.pending or queue:
+                last = clock()
+                if queue and queue[0][2] is not None:
+                    wait([queue[0][2]], timeout=lcfg.poll_s)
+            elif clock() - last >= lcfg.idle_timeout_s:
                 break
-        if arrived.photos or watcher.pending:
-            last = clock()
-        elif clock() - last >= lcfg.idle_timeout_s:
-            break
-        elif state.stale:
-            update_preview(lcfg, state, [], lcfg.refresh_per_photo)
-        else:
-            sleep(lcfg.poll_s)
+            elif state.stale:
+                update_preview(lcfg, state, [], lcfg.refresh_per_photo)
+            else:
+                sleep(lcfg.poll_s)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+        remove_reduced(lcfg.preview_path)
     received = sorted((f.path for f in state.frames), key=lambda p: Path(p).name)
     if not received:
         raise InputError(f"no photo arrived in {cfg.images} within {lcfg.idle_timeout_s:g} s")

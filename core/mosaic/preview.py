@@ -3,7 +3,11 @@ frames overlapping it), all on one north-up grid, gathered by a VRT that QGIS sh
 
 A VRT of tiles rather than one GeoTIFF updated in place: the extent grows with the flight (unknown at
 take-off), each tile is written under a temporary name and renamed (a reader never sees half a tile),
-and a frame that moves after a refinement costs one tile, not a rewrite of the whole raster."""
+and a frame that moves after a refinement costs one tile, not a rewrite of the whole raster.
+
+Tiles are sampled from a reduced copy of each photo, made once on arrival at the preview resolution
+(`reduce_photo`: JPEGs decoded reduced by libjpeg), through the camera scaled to it: a tile reads a few
+small images instead of decoding every neighbour's full-resolution photo again."""
 from __future__ import annotations
 
 import html
@@ -11,14 +15,63 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
+import cv2
 import numpy as np
 
 from . import transforms
 from ..camera.model import Camera
+from ..errors import FileFormatError
 from ..fileio import atomic_path
 from .composite import OutputGrid, PlacedFrame, composite, frame_outline, grid_for
 
 MOVED_PX = 1.0  # a frame whose outline moved more than this (preview pixels) gets its tile re-composited
+REDUCED_FLAGS = {2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4, 8: cv2.IMREAD_REDUCED_COLOR_8}
+
+
+def tiles_folder(preview: Path) -> Path:
+    """The folder of the preview's tiles (and, under reduced/, the reduced copies of the photos)."""
+    return preview.with_name(preview.stem + "_tiles")
+
+
+def reduced_path(preview: Path, k: int) -> Path:
+    return tiles_folder(preview) / "reduced" / f"frame{k:05d}.png"
+
+
+def remove_reduced(preview: Path) -> None:
+    """Delete the reduced copies once the run is over (the tiles stay, the VRT needs them)."""
+    folder = tiles_folder(preview) / "reduced"
+    for f in folder.glob("frame*.png"):
+        f.unlink(missing_ok=True)
+    if folder.is_dir() and not any(folder.iterdir()):
+        folder.rmdir()
+
+
+def reduced_camera(camera: Camera, shrink: float) -> Camera:
+    """The camera of a photo reduced `shrink` times (the size of `reduce_photo`'s copies)."""
+    return camera.scaled(1.0 / shrink)
+
+
+def reduce_photo(path: str, camera: Camera, shrink: float, target: Path) -> Path:
+    """A copy of photo `path` reduced `shrink` times (PNG at `target`), decoded reduced by the largest
+    power of two not above `shrink` (libjpeg scales while decoding) and resized to `reduced_camera`."""
+    power = max([1] + [p for p in REDUCED_FLAGS if p <= shrink])
+    img = cv2.imread(path, REDUCED_FLAGS.get(power, cv2.IMREAD_COLOR))
+    if img is None:
+        raise FileFormatError(f"{path}: cannot be decoded as an image")
+    small = reduced_camera(camera, shrink)
+    if img.shape[:2] != (small.height, small.width):
+        img = cv2.resize(img, (small.width, small.height), interpolation=cv2.INTER_AREA)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(target) as tmp:
+        if not cv2.imwrite(str(tmp), img, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
+            raise FileFormatError(f"{target}: the reduced copy of {path} cannot be written")
+    return target
+
+
+def _to_reduced(camera: Camera, small: Camera) -> np.ndarray:
+    """Undistorted full-resolution pixels -> undistorted pixels of the reduced copy (pixel centres kept)."""
+    sx, sy = small.width / camera.width, small.height / camera.height
+    return np.array([[sx, 0, 0.5 * sx - 0.5], [0, sy, 0.5 * sy - 0.5], [0, 0, 1.0]])
 
 
 @dataclass(frozen=True)
@@ -32,12 +85,14 @@ class Tile:
 
 @dataclass
 class Preview:
-    """The tiles of the preview VRT at `path` (ground transforms in the CRS, `gsd` metres per pixel)."""
+    """The tiles of the preview VRT at `path` (ground transforms in the CRS, `gsd` metres per pixel),
+    sampled from photos reduced `shrink` times (`reduce_photo`)."""
 
     path: Path
     camera: Camera
     gsd: float
     crs_wkt: Optional[str]
+    shrink: float = 1.0
     feather_px: int = 8
     tiles: Dict[int, Tile] = field(default_factory=dict)
     order: List[int] = field(default_factory=list)  # frame indices in the order their tiles are drawn
@@ -50,6 +105,10 @@ class Preview:
     def outline(self, W: np.ndarray) -> np.ndarray:
         return transforms.apply(W, frame_outline(self.camera, 4))
 
+    @property
+    def reduced_folder(self) -> Path:
+        return self.folder / "reduced"
+
     def moved(self, k: int, W: np.ndarray) -> bool:
         """True when frame k has no tile yet or its footprint moved by more than MOVED_PX."""
         tile = self.tiles.get(k)
@@ -58,18 +117,21 @@ class Preview:
         return float(np.abs(self.outline(W) - self.outline(tile.ground)).max()) > MOVED_PX * self.gsd
 
     def update(self, ks: Sequence[int], ground: Dict[int, np.ndarray], paths: Dict[int, str]) -> None:
-        """(Re-)composite the tiles of frames `ks` with the placed frames (`ground`) overlapping them,
-        then rewrite the VRT."""
+        """(Re-)composite the tiles of frames `ks` (each over its own footprint) with the placed frames
+        (`ground`) overlapping them, sampled from their reduced copies (`paths`), then rewrite the VRT."""
         self.folder.mkdir(parents=True, exist_ok=True)
+        small = reduced_camera(self.camera, self.shrink)
+        from_small = np.linalg.inv(_to_reduced(self.camera, small))
         boxes = {i: _box(self.outline(W)) for i, W in ground.items()}
         for k in ks:
             grid = grid_for([ground[k]], self.camera, self.gsd)
             near = [i for i in ground if _overlaps(boxes[i], boxes[k])]
             near.sort(key=lambda i: (i != k, i))
-            placed = [PlacedFrame(n, paths[i], grid.ground_to_pixel @ ground[i]) for n, i in enumerate(near)]
+            placed = [PlacedFrame(n, paths[i], grid.ground_to_pixel @ ground[i] @ from_small)
+                      for n, i in enumerate(near)]
             self._version += 1
             target = self.folder / f"frame{k:05d}_{self._version}.tif"
-            composite(placed, self.camera, grid, target, self.crs_wkt, self.feather_px, overviews=False,
+            composite(placed, small, grid, target, self.crs_wkt, self.feather_px, overviews=False,
                       workers=1, seams="voronoi", blend="feather", gains="frame")
             old = self.tiles.get(k)
             self.tiles[k] = Tile(target, grid, ground[k].copy())
