@@ -11,6 +11,7 @@ from qgis.PyQt.QtGui import QDesktopServices, QIcon
 from qgis.PyQt.QtWidgets import QAction
 
 from ..processing.provider import LOG_TAG, UavMosaicProvider
+from .live_layer import LivePreviewLayers
 from ..processing.deps import bundled_gdal, gdal_conflict, install_commands, missing_requirements, rasterio_gdal_version
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -45,6 +46,7 @@ class UavMosaicPlugin:
     def initGui(self) -> None:  # noqa: N802
         """Provider, Raster > UAV Mosaic menu, toolbar button and dependency warnings."""
         self.initProcessing()
+        self.provider.live_preview = LivePreviewLayers(QgsProject.instance())
         window = self.iface.mainWindow()
         algorithms = sorted(self.provider.algorithms(), key=lambda alg: (alg.group(), alg.displayName()))
         for alg in algorithms:

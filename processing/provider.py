@@ -76,6 +76,7 @@ class UavMosaicProvider(QgsProcessingProvider):
         super().__init__()
         self.load_errors: Dict[str, str] = {}
         self.unresolved: Set[str] = set()
+        self.live_preview = None  # in the desktop, plugin/live_layer.LivePreviewLayers (live_mosaic's layers)
         QgsApplication.processingRegistry().providerAdded.connect(self.on_provider_added)
 
     def unload(self) -> None:

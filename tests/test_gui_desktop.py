@@ -52,8 +52,10 @@ sys.meta_path.insert(0, BlockCv2())
 
 
 def run_desktop(repo_root: Path, package_dir: Path, base: Path, artifacts: Path,
-                extra_env: Optional[Dict[str, str]] = None, timeout: float = 150) -> Dict[str, Any]:
-    """Start `qgis` under xvfb-run with the probe script in a fresh profile and return its JSON report."""
+                extra_env: Optional[Dict[str, str]] = None, timeout: float = 150,
+                script: str = "desktop_probe.py") -> Dict[str, Any]:
+    """Start `qgis` under xvfb-run with the probe `script` (tests/gui/) in a fresh profile and return its
+    JSON report."""
     qgis, xvfb_run = shutil.which("qgis"), shutil.which("xvfb-run")
     if qgis is None or xvfb_run is None:
         pytest.skip("QGIS desktop (qgis) or xvfb-run (Debian package xvfb) not installed")
@@ -70,7 +72,7 @@ def run_desktop(repo_root: Path, package_dir: Path, base: Path, artifacts: Path,
                 "XDG_RUNTIME_DIR": str(runtime), "UAVMOSAIC_PROBE_JSON": str(report),
                 "UAVMOSAIC_PROBE_DIR": str(artifacts), "PYTHONNOUSERSITE": "1", **(extra_env or {})})
     command = [xvfb_run, "-a", "-s", "-screen 0 1280x900x24", qgis, "--nologo", "--noversioncheck",
-               "--code", str(repo_root / "tests" / "gui" / "desktop_probe.py")]
+               "--code", str(repo_root / "tests" / "gui" / script)]
     try:
         done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired as error:

@@ -183,3 +183,13 @@ def test_qgis_process_live_mosaic_with_a_feeder(qgis_process: Any, flight, tmp_p
     with rasterio.open(res["PREVIEW"]) as src:
         assert src.crs is not None and (src.read(4) > 0).mean() > 0.3
     assert Path(res["FOOTPRINTS"]).is_file() and Path(res["REPORT"]).is_file()
+
+
+def test_preview_from_reduced_copies_matches_the_truth(live_run, flight):
+    """The preview tiles are sampled from reduced copies through the scaled camera: on the simulator's
+    orthophoto they sit within a preview pixel (a wrong scale or half-pixel shift would show here)."""
+    _, _, _, lcfg = live_run
+    acc = raster_accuracy(str(lcfg.preview_path), flight.orthophoto, window=24)
+    assert acc.windows >= 20, acc
+    assert acc.relative_rmse_m <= 1.0 * acc.gsd_m and acc.absolute_rmse_m <= 1.5 * acc.gsd_m, acc
+    assert not (lcfg.preview_path.with_name(lcfg.preview_path.stem + "_tiles") / "reduced").exists()

@@ -41,6 +41,7 @@ log = logging.getLogger(__name__)
 
 WAITING = "waiting for an overlapping neighbour"
 SEED_FRAMES = 3  # frames chained before the first anchoring to GPS (two close centres give a poor heading)
+FULL_UPDATE_S = 2.0  # with photos waiting, stale tiles and the footprints layer wait at most this long
 
 
 @dataclass(frozen=True)
@@ -114,6 +115,8 @@ class LiveState:
     small: Dict[int, str] = field(default_factory=dict)  # reduced copies of the photos (preview tiles)
     stale: List[int] = field(default_factory=list)  # placed frames whose tiles a refinement left behind
     latencies: List[float] = field(default_factory=list)
+    footprints_due: bool = False  # the preview footprints layer is behind the placed frames
+    full_update_at: float = float("-inf")  # when stale tiles and footprints were last brought up to date
 
     @property
     def waiting(self) -> List[int]:
@@ -162,17 +165,22 @@ def _new_frame(cfg: MosaicConfig, state: LiveState, path: Path) -> Frame:
 
 
 def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
-    """Earlier usable frames to match frame k with: the last `neighbours` to arrive, plus the
-    `neighbours` nearest by GPS within overlap reach (other flight lines), as pairs_to_match."""
+    """Earlier read frames to match frame k with, as pairs_to_match: the last `neighbours` to arrive
+    (with GPS only those within overlap reach, and always the last two), plus the `neighbours` nearest
+    by GPS within reach among the others (other flight lines)."""
     usable = [i for i in range(k) if state.feats[i] is not None]
     recent = usable[-cfg.neighbours:]
     f, cam = state.frames[k], state.camera
     if f.xy is None or not f.height:
         return recent
     reach = 0.75 * f.height / cam.fx * 0.5 * (cam.width + cam.height)
-    near = sorted((float(np.hypot(*(state.frames[i].xy - f.xy))), i) for i in usable
-                  if i not in recent and state.frames[i].xy is not None)
-    return recent + [i for d, i in near[:cfg.neighbours] if d < reach]
+
+    def dist(i: int) -> float:
+        return float(np.hypot(*(state.frames[i].xy - f.xy))) if state.frames[i].xy is not None else np.inf
+
+    near = sorted((dist(i), i) for i in usable if i not in recent and state.frames[i].xy is not None)
+    window = [i for i in recent if i in recent[-2:] or dist(i) < reach]
+    return window + [i for d, i in near[:cfg.neighbours] if d < reach]
 
 
 def _match_new(cfg: MosaicConfig, state: LiveState, k: int) -> int:
@@ -234,11 +242,11 @@ def _chain_waiting(state: LiveState) -> List[int]:
 
 
 def _refine(lcfg: LiveConfig, state: LiveState) -> None:
-    """The batch placement over all frames so far (similarity refinement, no tilt: fast enough to
-    repeat). Frames it cannot place wait again; the tiles of frames that moved become stale."""
+    """The batch placement over all frames registered so far (similarity refinement, no tilt: fast
+    enough to repeat; frames still being read are left to the next one). Frames it cannot place wait again; the tiles of frames that moved become stale."""
     cfg = replace(lcfg.mosaic, estimate_tilt=False)
     survey = Survey(state.frames, state.crs, state.origin)
-    usable = [f.index not in state.reasons for f in state.frames]
+    usable = [f.index not in state.reasons and state.feats[f.index] is not None for f in state.frames]
     sol = place_frames(cfg, survey, state.camera, state.pairs, usable, dict(state.reasons))
     if not sol.transforms:
         return
@@ -256,9 +264,10 @@ def _refine(lcfg: LiveConfig, state: LiveState) -> None:
              len(state.ground), len(state.stale))
 
 
-def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refresh: int) -> None:
+def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refresh: int,
+                   footprints: bool = True) -> None:
     """Tiles of frames `ks` plus up to `refresh` stale tiles (a refinement's moves are spread over the
-    next photos, so one photo's latency stays bounded), and the preview footprints layer."""
+    next photos, so one photo's latency stays bounded), and (with `footprints`) the preview footprints layer."""
     ground = state.shifted()
     if state.preview is None:
         scales = [placement.local_scale_heading(W, state.camera.cx, state.camera.cy)[0] for W in ground.values()]
@@ -268,9 +277,12 @@ def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refres
     todo = [k for k in ks if k in ground and state.preview.moved(k, ground[k])] + state.stale[:refresh]
     state.stale = state.stale[refresh:]
     state.preview.update(todo, ground, state.small)
-    reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
-    layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
-                            state.pairs, state.preview.crs_wkt)
+    state.footprints_due = state.footprints_due or bool(todo) or bool(ks)
+    if footprints and state.footprints_due:
+        reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
+        layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
+                                state.pairs, state.preview.crs_wkt)
+        state.footprints_due = False
 
 
 def receive(lcfg: LiveConfig, state: LiveState, path: Path) -> Frame:
@@ -296,9 +308,10 @@ def read_photo(lcfg: LiveConfig, camera: Camera, frame: Frame) -> Tuple[Features
     return feats, str(small)
 
 
-def register(lcfg: LiveConfig, state: LiveState, k: int, feats: Features, small: str) -> List[int]:
+def register(lcfg: LiveConfig, state: LiveState, k: int, feats: Features, small: str,
+             defer: bool = False) -> List[int]:
     """Match frame k with its candidates, place it (and the waiting frames it links) and update the
-    preview; returns the frames placed."""
+    preview (with `defer`, as photos are waiting, only the new tiles); returns the frames placed."""
     cfg = lcfg.mosaic
     state.feats[k] = feats
     state.small[k] = small
@@ -313,7 +326,7 @@ def register(lcfg: LiveConfig, state: LiveState, k: int, feats: Features, small:
     state.since_refine += len(placed)
     if state.since_refine >= lcfg.refine_every or state.refinements == 0:
         _refine(lcfg, state)
-    update_preview(lcfg, state, placed, lcfg.refresh_per_photo)
+    update_preview(lcfg, state, placed, 0 if defer else lcfg.refresh_per_photo, footprints=not defer)
     return placed
 
 
@@ -387,14 +400,18 @@ def _write_report(report, path: Path, live: dict) -> None:
         tmp.write_text(json.dumps(doc, indent=1), encoding="utf-8")
 
 
-def _register_next(lcfg: LiveConfig, state: LiveState, item: Tuple[Frame, float, Optional[Future]],
+def _register_next(lcfg: LiveConfig, state: LiveState, item: Tuple[Frame, float, Optional[Future]], backlog: bool,
                    clock: Callable[[], float], on_update: Optional[Callable[[LiveStatus], None]]) -> None:
     """Register the next photo in arrival order once read (a photo that cannot be read is skipped);
-    its latency runs from its arrival to its preview tile."""
+    its latency runs from its arrival to its preview tile. With a `backlog` of photos behind it, stale
+    tiles and the footprints layer are brought up to date only every FULL_UPDATE_S."""
     frame, arrived, future = item
     if future is not None:
+        defer = backlog and clock() - state.full_update_at < FULL_UPDATE_S
         try:
-            register(lcfg, state, frame.index, *future.result())
+            register(lcfg, state, frame.index, *future.result(), defer=defer)
+            if not defer:
+                state.full_update_at = clock()
         except FileFormatError as exc:
             state.reasons[frame.index] = str(exc)
             log.warning("%s skipped: %s", frame.name, exc)
@@ -425,15 +442,18 @@ def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
                 frame = receive(lcfg, state, path)
                 future = pool.submit(read_photo, lcfg, state.camera, frame) if frame.usable else None
                 queue.append((frame, clock(), future))
+            registered = False
             while queue and (queue[0][2] is None or queue[0][2].done()) and not mon.cancelled():
-                _register_next(lcfg, state, queue.popleft(), clock, on_update)
-            if arrived.photos or watcher.pending or queue:
+                item = queue.popleft()
+                _register_next(lcfg, state, item, bool(queue), clock, on_update)
+                registered = True
+            if arrived.photos or watcher.pending or queue or registered:  # idle counts from the last work
                 last = clock()
                 if queue and queue[0][2] is not None:
                     wait([queue[0][2]], timeout=lcfg.poll_s)
             elif clock() - last >= lcfg.idle_timeout_s:
                 break
-            elif state.stale:
+            elif state.stale or state.footprints_due:
                 update_preview(lcfg, state, [], lcfg.refresh_per_photo)
             else:
                 sleep(lcfg.poll_s)

@@ -34,13 +34,13 @@ def tiles_folder(preview: Path) -> Path:
 
 
 def reduced_path(preview: Path, k: int) -> Path:
-    return tiles_folder(preview) / "reduced" / f"frame{k:05d}.png"
+    return tiles_folder(preview) / "reduced" / f"frame{k:05d}.jpg"
 
 
 def remove_reduced(preview: Path) -> None:
     """Delete the reduced copies once the run is over (the tiles stay, the VRT needs them)."""
     folder = tiles_folder(preview) / "reduced"
-    for f in folder.glob("frame*.png"):
+    for f in folder.glob("frame*.jpg"):
         f.unlink(missing_ok=True)
     if folder.is_dir() and not any(folder.iterdir()):
         folder.rmdir()
@@ -52,7 +52,8 @@ def reduced_camera(camera: Camera, shrink: float) -> Camera:
 
 
 def reduce_photo(path: str, camera: Camera, shrink: float, target: Path) -> Path:
-    """A copy of photo `path` reduced `shrink` times (PNG at `target`), decoded reduced by the largest
+    """A copy of photo `path` reduced `shrink` times (JPEG at `target`: a few ms to write and to read
+    for every tile it is drawn in), decoded reduced by the largest
     power of two not above `shrink` (libjpeg scales while decoding) and resized to `reduced_camera`."""
     power = max([1] + [p for p in REDUCED_FLAGS if p <= shrink])
     img = cv2.imread(path, REDUCED_FLAGS.get(power, cv2.IMREAD_COLOR))
@@ -63,7 +64,7 @@ def reduce_photo(path: str, camera: Camera, shrink: float, target: Path) -> Path
         img = cv2.resize(img, (small.width, small.height), interpolation=cv2.INTER_AREA)
     target.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(target) as tmp:
-        if not cv2.imwrite(str(tmp), img, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
+        if not cv2.imwrite(str(tmp), img, [cv2.IMWRITE_JPEG_QUALITY, 92]):
             raise FileFormatError(f"{target}: the reduced copy of {path} cannot be written")
     return target
 

@@ -78,8 +78,13 @@ class LiveMosaic(BuildOrthomosaic):
                                 self.parameterAsInt(parameters, "REFINE_EVERY", context))
         feedback.pushInfo(self.tr("Watching {} for photos; preview {}").format(mosaic.images, live.preview_path))
 
+        provider = self.provider()
+        layers = provider.live_preview if provider is not None else None  # set by the plugin in the desktop
+
         def on_update(status: LiveStatus) -> None:
             feedback.setProgressText(self.status_text(status))
+            if layers is not None and live.preview_path.is_file():
+                layers.updated.emit(str(live.preview_path), str(live.preview_footprints))
 
         done = self.run_core(feedback, run_live, live, self.monitor(feedback), on_update)
         if done is None:
