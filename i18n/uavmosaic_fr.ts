@@ -2,6 +2,19 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="fr">
     <context>
+        <name>LivePreviewLayers</name>
+        <message>
+            <location filename="../plugin/live_layer.py" line="43"/>
+            <source>Live preview</source>
+            <translation>Aperçu en direct</translation>
+        </message>
+        <message>
+            <location filename="../plugin/live_layer.py" line="47"/>
+            <source>Live footprints</source>
+            <translation>Emprises en direct</translation>
+        </message>
+    </context>
+    <context>
         <name>AutoGcpsFromReference</name>
         <message>
             <source>Mosaic or photo</source>

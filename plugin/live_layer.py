@@ -24,10 +24,6 @@ class LivePreviewLayers(QObject):
         self.layers: Dict[str, str] = {}  # file -> layer id
         self.updated.connect(self.show)
 
-    @staticmethod
-    def tr(text: str) -> str:
-        return QCoreApplication.translate("LivePreviewLayers", text)
-
     def show(self, preview: str, footprints: str) -> None:
         """Add the layers of these files (footprints above the preview), or re-read and repaint them."""
         for path, make in ((preview, self._raster), (footprints, self._vector)):
@@ -44,11 +40,11 @@ class LivePreviewLayers(QObject):
                 self.refresh(layer)
 
     def _raster(self, path: str) -> QgsRasterLayer:
-        return QgsRasterLayer(path, self.tr("Live preview"), "gdal")
+        return QgsRasterLayer(path, QCoreApplication.translate("LivePreviewLayers", "Live preview"), "gdal")
 
     def _vector(self, path: str) -> QgsVectorLayer:
         """The footprints as outlines, so the preview shows through them."""
-        layer = QgsVectorLayer(path, self.tr("Live footprints"), "ogr")
+        layer = QgsVectorLayer(path, QCoreApplication.translate("LivePreviewLayers", "Live footprints"), "ogr")
         if layer.isValid():
             layer.renderer().setSymbol(QgsFillSymbol.createSimple(
                 {"color": "0,0,0,0", "outline_color": "255,170,0,255", "outline_width": "0.5"}))

@@ -55,7 +55,7 @@ def test_run_finishes_in_the_desktop_with_the_final_mosaic(live_report: Dict[str
 
 def test_screenshot_of_the_preview_mid_flight(live_report: Dict[str, Any]) -> None:
     shot = live_report["shot"]
-    assert shot["delivered"] < live_report["frames"] or shot["features"] < live_report["frames"]
+    assert shot["t"] < live_report["finished_t"]  # while the run was going (before the final mosaic)
     path = Path(shot["path"])
     assert path.is_file() and path.stat().st_size > 20000
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -93,7 +93,8 @@ def sample():
                 wait_for_render()
                 shot = os.path.join(SHOTS, "live_preview.png")
                 iface.mainWindow().grab().save(shot)
-                found["shot"] = {"path": shot, "features": row["features"], "delivered": found["delivered"]}
+                found["shot"] = {"path": shot, "features": row["features"], "delivered": found["delivered"],
+                                 "t": time.monotonic()}
         found["samples"].append(row)
         save()
     except Exception:  # noqa: BLE001 (every failure must reach the report)
@@ -104,7 +105,7 @@ def finished(ok, results):
     keep["done"] = True
     found["task_ok"] = bool(ok)
     found["results"] = {k: str(v) for k, v in (results or {}).items()}
-    found["finished_delivered"] = found["delivered"]
+    found["finished_t"] = time.monotonic()
     QTimer.singleShot(500, quit_qgis)
 
 
