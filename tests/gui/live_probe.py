@@ -16,7 +16,6 @@ import traceback
 from qgis.core import (QgsApplication, QgsProcessingAlgRunnerTask, QgsProcessingContext, QgsProcessingFeedback,
                        QgsProject, QgsRasterLayer, QgsVectorLayer)
 from qgis.PyQt.QtCore import QEventLoop, QTimer
-from qgis.PyQt.QtWidgets import QApplication
 from qgis.utils import iface
 
 REPORT = os.environ["UAVMOSAIC_PROBE_JSON"]
