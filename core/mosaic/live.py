@@ -5,12 +5,15 @@ and the GPS-near earlier frames (matching.build_index / match_pair), placement b
 neighbour (as placement.incremental), and the preview tile of its area (preview.Preview over
 composite.composite). Every `refine_every` placed frames the batch placement (solve.place_frames) refines
 all frames and the tiles of frames that moved are re-composited. A frame without a placed neighbour waits
-and is placed when a later frame links it. At the end (no photo for `idle_timeout_s`, or cancel) the batch
+and is placed when a later frame links it. The per-photo reading (features, the reduced copy the preview
+tiles are sampled from) runs on `workers` threads ahead of the in-order registration. At the end (no photo for `idle_timeout_s`, or cancel) the batch
 stages run on the photos received, so the final mosaic, footprints and report are build_orthomosaic's."""
 from __future__ import annotations
 
 import logging
 import time
+from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
@@ -21,7 +24,7 @@ from . import layers
 from . import placement
 from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
-from ..errors import InputError, RegistrationError
+from ..errors import FileFormatError, InputError, RegistrationError
 from ..geo import from_lonlat, utm_crs
 from ..io.watch import FolderWatcher
 from ..progress import Monitor, as_monitor
@@ -30,7 +33,7 @@ from .features import Features, extract
 from .frames import Frame, Survey, frame_reason, load_survey, off_nadir_deg, read_frame_meta
 from .matching import MatchConfig, PairMatch, build_index, match_pair
 from .pipeline import TILTED_DEG, MosaicResult, compose, extract_features, match_frames, write_layers
-from .preview import Preview
+from .preview import Preview, reduce_photo, reduced_path, remove_reduced
 from .report import run_report
 from .solve import anchor, gcp_observations, gcp_residuals, place_frames
 
@@ -38,6 +41,7 @@ log = logging.getLogger(__name__)
 
 WAITING = "waiting for an overlapping neighbour"
 SEED_FRAMES = 3  # frames chained before the first anchoring to GPS (two close centres give a poor heading)
+FULL_UPDATE_S = 2.0  # with photos waiting, stale tiles and the footprints layer wait at most this long
 
 
 @dataclass(frozen=True)
@@ -108,8 +112,11 @@ class LiveState:
     refinements: int = 0
     since_refine: int = 0
     preview: Optional[Preview] = None
+    small: Dict[int, str] = field(default_factory=dict)  # reduced copies of the photos (preview tiles)
     stale: List[int] = field(default_factory=list)  # placed frames whose tiles a refinement left behind
     latencies: List[float] = field(default_factory=list)
+    footprints_due: bool = False  # the preview footprints layer is behind the placed frames
+    full_update_at: float = float("-inf")  # when stale tiles and footprints were last brought up to date
 
     @property
     def waiting(self) -> List[int]:
@@ -158,17 +165,22 @@ def _new_frame(cfg: MosaicConfig, state: LiveState, path: Path) -> Frame:
 
 
 def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
-    """Earlier usable frames to match frame k with: the last `neighbours` to arrive, plus the
-    `neighbours` nearest by GPS within overlap reach (other flight lines), as pairs_to_match."""
-    usable = [i for i in range(k) if i not in state.reasons]
+    """Earlier read frames to match frame k with, as pairs_to_match: the last `neighbours` to arrive
+    (with GPS only those within overlap reach, and always the last two), plus the `neighbours` nearest
+    by GPS within reach among the others (other flight lines)."""
+    usable = [i for i in range(k) if state.feats[i] is not None]
     recent = usable[-cfg.neighbours:]
     f, cam = state.frames[k], state.camera
     if f.xy is None or not f.height:
         return recent
     reach = 0.75 * f.height / cam.fx * 0.5 * (cam.width + cam.height)
-    near = sorted((float(np.hypot(*(state.frames[i].xy - f.xy))), i) for i in usable
-                  if i not in recent and state.frames[i].xy is not None)
-    return recent + [i for d, i in near[:cfg.neighbours] if d < reach]
+
+    def dist(i: int) -> float:
+        return float(np.hypot(*(state.frames[i].xy - f.xy))) if state.frames[i].xy is not None else np.inf
+
+    near = sorted((dist(i), i) for i in usable if i not in recent and state.frames[i].xy is not None)
+    window = [i for i in recent if i in recent[-2:] or dist(i) < reach]
+    return window + [i for d, i in near[:cfg.neighbours] if d < reach]
 
 
 def _match_new(cfg: MosaicConfig, state: LiveState, k: int) -> int:
@@ -230,11 +242,11 @@ def _chain_waiting(state: LiveState) -> List[int]:
 
 
 def _refine(lcfg: LiveConfig, state: LiveState) -> None:
-    """The batch placement over all frames so far (similarity refinement, no tilt: fast enough to
-    repeat). Frames it cannot place wait again; the tiles of frames that moved become stale."""
+    """The batch placement over all frames registered so far (similarity refinement, no tilt: fast
+    enough to repeat; frames still being read are left to the next one). Frames it cannot place wait again; the tiles of frames that moved become stale."""
     cfg = replace(lcfg.mosaic, estimate_tilt=False)
     survey = Survey(state.frames, state.crs, state.origin)
-    usable = [f.index not in state.reasons for f in state.frames]
+    usable = [f.index not in state.reasons and state.feats[f.index] is not None for f in state.frames]
     sol = place_frames(cfg, survey, state.camera, state.pairs, usable, dict(state.reasons))
     if not sol.transforms:
         return
@@ -252,37 +264,57 @@ def _refine(lcfg: LiveConfig, state: LiveState) -> None:
              len(state.ground), len(state.stale))
 
 
-def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refresh: int) -> None:
+def update_preview(lcfg: LiveConfig, state: LiveState, ks: Sequence[int], refresh: int,
+                   footprints: bool = True) -> None:
     """Tiles of frames `ks` plus up to `refresh` stale tiles (a refinement's moves are spread over the
-    next photos, so one photo's latency stays bounded), and the preview footprints layer."""
+    next photos, so one photo's latency stays bounded), and (with `footprints`) the preview footprints layer."""
     ground = state.shifted()
     if state.preview is None:
         scales = [placement.local_scale_heading(W, state.camera.cx, state.camera.cy)[0] for W in ground.values()]
         state.preview = Preview(lcfg.preview_path, state.camera, float(np.median(scales)) * lcfg.preview_factor,
-                                state.crs.to_wkt() if state.crs is not None else None)
+                                state.crs.to_wkt() if state.crs is not None else None, lcfg.preview_factor)
     state.stale = [k for k in state.stale if k in ground and k not in ks]
     todo = [k for k in ks if k in ground and state.preview.moved(k, ground[k])] + state.stale[:refresh]
     state.stale = state.stale[refresh:]
-    state.preview.update(todo, ground, {f.index: f.path for f in state.frames})
-    reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
-    layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
-                            state.pairs, state.preview.crs_wkt)
+    state.preview.update(todo, ground, state.small)
+    state.footprints_due = state.footprints_due or bool(todo) or bool(ks)
+    if footprints and state.footprints_due:
+        reasons = {**state.reasons, **{k: WAITING for k in state.waiting}}
+        layers.write_footprints(str(lcfg.preview_footprints), state.frames, ground, state.camera, reasons,
+                                state.pairs, state.preview.crs_wkt)
+        state.footprints_due = False
 
 
-def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
-    """Register one arrived photo (and the waiting frames it links); returns the frames placed."""
+def receive(lcfg: LiveConfig, state: LiveState, path: Path) -> Frame:
+    """The frame of an arrived photo, appended in arrival order (a read problem becomes its reason)."""
     cfg = lcfg.mosaic
     frame = _new_frame(cfg, state, path)
-    k = frame.index
     state.frames.append(frame)
     state.feats.append(None)
     if not frame.usable:
-        state.reasons[k] = frame.skip_reason
+        state.reasons[frame.index] = frame.skip_reason
         log.warning("%s skipped: %s", frame.name, frame.skip_reason)
-        return []
-    if state.camera is None:
+    elif state.camera is None:
         state.camera = resolve_camera(frame.meta, cfg.camera_file, cfg.hfov_deg)
-    state.feats[k] = extract(frame.path, state.camera, cfg.method, cfg.megapixels, cfg.max_keypoints)
+    return frame
+
+
+def read_photo(lcfg: LiveConfig, camera: Camera, frame: Frame) -> Tuple[Features, str]:
+    """Features at the registration resolution and the reduced copy for the preview tiles: the work on
+    one photo that needs no other frame (so it runs ahead, on worker threads)."""
+    cfg = lcfg.mosaic
+    feats = extract(frame.path, camera, cfg.method, cfg.megapixels, cfg.max_keypoints)
+    small = reduce_photo(frame.path, camera, lcfg.preview_factor, reduced_path(lcfg.preview_path, frame.index))
+    return feats, str(small)
+
+
+def register(lcfg: LiveConfig, state: LiveState, k: int, feats: Features, small: str,
+             defer: bool = False) -> List[int]:
+    """Match frame k with its candidates, place it (and the waiting frames it links) and update the
+    preview (with `defer`, as photos are waiting, only the new tiles); returns the frames placed."""
+    cfg = lcfg.mosaic
+    state.feats[k] = feats
+    state.small[k] = small
     _match_new(cfg, state, k)
     before = set(state.waiting) - {k}
     placed = _chain_waiting(state) if state.ground else _seed(cfg, state, k)
@@ -294,8 +326,16 @@ def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
     state.since_refine += len(placed)
     if state.since_refine >= lcfg.refine_every or state.refinements == 0:
         _refine(lcfg, state)
-    update_preview(lcfg, state, placed, lcfg.refresh_per_photo)
+    update_preview(lcfg, state, placed, 0 if defer else lcfg.refresh_per_photo, footprints=not defer)
     return placed
+
+
+def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
+    """Register one arrived photo (and the waiting frames it links); returns the frames placed."""
+    frame = receive(lcfg, state, path)
+    if not frame.usable:
+        return []
+    return register(lcfg, state, frame.index, *read_photo(lcfg, state.camera, frame))
 
 
 def _read_survey(cfg: MosaicConfig, paths: Sequence[str]):
@@ -360,6 +400,26 @@ def _write_report(report, path: Path, live: dict) -> None:
         tmp.write_text(json.dumps(doc, indent=1), encoding="utf-8")
 
 
+def _register_next(lcfg: LiveConfig, state: LiveState, item: Tuple[Frame, float, Optional[Future]], backlog: bool,
+                   clock: Callable[[], float], on_update: Optional[Callable[[LiveStatus], None]]) -> None:
+    """Register the next photo in arrival order once read (a photo that cannot be read is skipped);
+    its latency runs from its arrival to its preview tile. With a `backlog` of photos behind it, stale
+    tiles and the footprints layer are brought up to date only every FULL_UPDATE_S."""
+    frame, arrived, future = item
+    if future is not None:
+        defer = backlog and clock() - state.full_update_at < FULL_UPDATE_S
+        try:
+            register(lcfg, state, frame.index, *future.result(), defer=defer)
+            if not defer:
+                state.full_update_at = clock()
+        except FileFormatError as exc:
+            state.reasons[frame.index] = str(exc)
+            log.warning("%s skipped: %s", frame.name, exc)
+        state.latencies.append(clock() - arrived)
+    if on_update is not None:
+        on_update(state.status(frame.name))
+
+
 def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
              on_update: Optional[Callable[[LiveStatus], None]] = None,
              clock: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep) -> LiveResult:
@@ -371,26 +431,35 @@ def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
         log.warning(message)
     watcher = FolderWatcher(Path(cfg.images), lcfg.stable_s)
     state = LiveState()
+    queue: deque = deque()  # (frame, arrival time, future of read_photo or None), in arrival order
     last = clock()
-    while not mon.cancelled():
-        arrived = watcher.poll(clock())
-        state.ignored.extend((p.name, r) for p, r in arrived.skipped)
-        for path in arrived.photos:
-            t0 = clock()
-            add_photo(lcfg, state, path)
-            state.latencies.append(clock() - t0)
-            if on_update is not None:
-                on_update(state.status(path.name))
-            if mon.cancelled():
+    pool = ThreadPoolExecutor(max(1, cfg.workers), thread_name_prefix="live-read")
+    try:
+        while not mon.cancelled():
+            arrived = watcher.poll(clock())
+            state.ignored.extend((p.name, r) for p, r in arrived.skipped)
+            for path in arrived.photos:
+                frame = receive(lcfg, state, path)
+                future = pool.submit(read_photo, lcfg, state.camera, frame) if frame.usable else None
+                queue.append((frame, clock(), future))
+            registered = False
+            while queue and (queue[0][2] is None or queue[0][2].done()) and not mon.cancelled():
+                item = queue.popleft()
+                _register_next(lcfg, state, item, bool(queue), clock, on_update)
+                registered = True
+            if arrived.photos or watcher.pending or queue or registered:  # idle counts from the last work
+                last = clock()
+                if queue and queue[0][2] is not None:
+                    wait([queue[0][2]], timeout=lcfg.poll_s)
+            elif clock() - last >= lcfg.idle_timeout_s:
                 break
-        if arrived.photos or watcher.pending:
-            last = clock()
-        elif clock() - last >= lcfg.idle_timeout_s:
-            break
-        elif state.stale:
-            update_preview(lcfg, state, [], lcfg.refresh_per_photo)
-        else:
-            sleep(lcfg.poll_s)
+            elif state.stale or state.footprints_due:
+                update_preview(lcfg, state, [], lcfg.refresh_per_photo)
+            else:
+                sleep(lcfg.poll_s)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+        remove_reduced(lcfg.preview_path)
     received = sorted((f.path for f in state.frames), key=lambda p: Path(p).name)
     if not received:
         raise InputError(f"no photo arrived in {cfg.images} within {lcfg.idle_timeout_s:g} s")
