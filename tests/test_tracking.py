@@ -142,6 +142,23 @@ def test_kalman_averages_per_frame_tilt_offsets_along_a_smooth_path():
                                                                                        smoothed.mean(), raw.mean())
 
 
+@pytest.mark.parametrize("turn", [180.0, 0.0])
+def test_kalman_follows_a_line_change_with_or_without_a_yaw_flip(turn):
+    """A lawnmower line change: 5 frames east, a 40 m side step north, 5 frames back west, the heading
+    turned by 180 deg or held (DJI missions often keep the yaw). The path must follow the odometry there
+    and take the fixes again at once (a smooth-turn model alone was 45 m off and gated them out)."""
+    p = [(10.0 * k, 0.0) for k in range(5)] + [(40.0 - 10.0 * k, 40.0) for k in range(5)]
+    kf = ConstantVelocityKalman.start(p[0], KalmanConfig(start_sigma=1.0))
+    est, used = [kf.position], []
+    for k in range(1, len(p)):
+        kf.predict(np.subtract(p[k], p[k - 1]), 0.3, 1.0, turn if k == 5 else 0.0)
+        used.append(kf.update_position(p[k], 1.0))
+        est.append(kf.position)
+    err = np.hypot(*(np.array(est) - p).T)
+    assert all(used) and err.max() < 2.0, (used, err)
+    assert np.hypot(*(kf.smoothed()[0] - p).T).max() < 2.0
+
+
 # simulated flights ---------------------------------------------------------------------------
 def test_vo_only_drift_is_small_and_outputs_open(flight, tmp_path):
     import geopandas as gpd

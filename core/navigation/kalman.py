@@ -11,7 +11,9 @@ Fixes measure p (a resection solving its own attitude) or q (eq. 11, cast with t
 plus b, the error the fixes share over many frames (the reference layer's georeferencing, a resection's
 attitude biased by the DEM's slope errors): a Gauss-Markov state of stationary one-sigma `bias_sigma` and
 correlation length `bias_frames`, so that averaging fixes does not claim to remove it. Fixes are gated
-by their Mahalanobis distance. A Rauch-Tung-Striebel pass smooths the track afterwards.
+by their Mahalanobis distance. When the apparent position leaves the path by more than the same gate (a
+line change, a reversal at constant yaw), the path's position and velocity are let go for that frame.
+A Rauch-Tung-Striebel pass smooths the track afterwards.
 """
 from __future__ import annotations
 
@@ -120,9 +122,17 @@ class ConstantVelocityKalman:
         if displacement is not None:
             Q[Q_IDX, Q_IDX] += np.eye(2) * sigma ** 2
         x_prior, P_prior = F @ self.x + u, F @ self.P @ F.T + Q
+        R = np.eye(2) * max(offset_sigma, MIN_OFFSET_SIGMA) ** 2
+        gap = -(H_OFFSET @ x_prior)
+        if float(gap @ np.linalg.solve(H_OFFSET @ P_prior @ H_OFFSET.T + R, gap)) > self.cfg.gate_chi2:
+            # a manoeuvre the smooth path cannot follow (a line change, a reversal at constant yaw): the path
+            # takes the odometry's word for where it went and learns its velocity again
+            jump = float(gap @ gap) + self.cfg.accel_sigma ** 2
+            P_prior[P_IDX, P_IDX] += np.eye(2) * jump
+            P_prior[V_IDX, V_IDX] += np.eye(2) * jump
         self.history.append((x_prior.copy(), P_prior.copy(), x_prior.copy(), P_prior.copy(), F))
         self.x, self.P = x_prior, P_prior
-        self._update(H_OFFSET, np.zeros(2), np.eye(2) * max(offset_sigma, MIN_OFFSET_SIGMA) ** 2, path_only=True)
+        self._update(H_OFFSET, np.zeros(2), R, path_only=True)
 
     def _update(self, H: np.ndarray, z: np.ndarray, R: np.ndarray, path_only: bool = False) -> None:
         """Kalman update (Joseph form, valid for any gain). `path_only`: only the path (p, v) moves, the
