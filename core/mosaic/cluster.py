@@ -2,8 +2,9 @@
 
 A SCHEDULER text picks it: "" = a thread pool here; "local:N" = a LocalCluster of N worker
 processes started and stopped by the run; "tcp://host:port" = a running dask scheduler. Both give a
-Mapper whose `map(fn, items, monitor)` returns [fn(x) for x in items] in order, reports progress and
-honours cancellation between results. dask is imported only when a cluster is asked for."""
+Mapper whose `map(fn, items, monitor)` returns [fn(x) for x in items] in order (`as_done` yields
+them as they complete, `map_held` leaves them where they were computed and returns light copies),
+reports progress and honours cancellation between results. dask is imported only when a cluster is asked for."""
 from __future__ import annotations
 
 import contextlib
@@ -75,29 +76,48 @@ class ThreadMapper:
         """One handle per object (here, the objects)."""
         return list(objs)
 
+    def gather(self, handles: Sequence[Any]) -> List[Any]:
+        """The objects behind `handles` (here, the handles)."""
+        return list(handles)
+
     def map(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> List[Any]:
+        return _in_order(self.as_done(fn, items, monitor), len(items))
+
+    def map_held(self, fn: Callable, items: Sequence, light: Callable,
+                 monitor: Optional[Monitor] = None) -> Tuple[List[Any], List[Any]]:
+        """(handles, light copies) of [fn(x) for x in items]: here both are the results (nothing moves)."""
+        out = self.map(fn, items, monitor)
+        return out, out
+
+    def as_done(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> Iterator[Tuple[int, Any]]:
+        """(k, fn(items[k])) as each completes; progress and cancellation between results."""
         mon = as_monitor(monitor)
-        out: List[Any] = [None] * len(items)
         if self.workers <= 1:
             for k, item in enumerate(items):
                 mon.check()
-                out[k] = fn(item)
+                yield k, fn(item)
                 mon.progress((k + 1) / len(items))
-            return out
+            return
         with ThreadPoolExecutor(self.workers) as ex:
             pending = {ex.submit(fn, item): k for k, item in enumerate(items)}
             try:
                 while pending:
                     done, _ = wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED)
                     for fut in done:
-                        out[pending.pop(fut)] = fut.result()
+                        k = pending.pop(fut)
+                        yield k, fut.result()
                     mon.progress(1 - len(pending) / len(items))
                     mon.check()
-            except BaseException:
+            finally:
                 for fut in pending:
                     fut.cancel()
-                raise
-        return out
+
+
+def _in_order(pairs: Iterator[Tuple[int, Any]], n: int) -> List[Any]:
+    out: List[Any] = [None] * n
+    for k, value in pairs:
+        out[k] = value
+    return out
 
 
 class DaskMapper:
@@ -121,13 +141,36 @@ class DaskMapper:
         """One future per object, each sent to one worker and moved by dask where a task needs it."""
         return list(self.client.scatter(list(objs), hash=False)) if objs else []
 
+    def gather(self, handles: Sequence[Any]) -> List[Any]:
+        """The objects behind `handles` (futures), brought here."""
+        return list(self.client.gather(list(handles)))
+
     def map(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> List[Any]:
+        return _in_order(self.as_done(fn, items, monitor), len(items))
+
+    def map_held(self, fn: Callable, items: Sequence, light: Callable,
+                 monitor: Optional[Monitor] = None) -> Tuple[List[Any], List[Any]]:
+        """(futures, light copies) of [fn(x) for x in items]: the results stay on the workers (later
+        tasks given their futures fetch them worker to worker); only light(result) comes here. A
+        result lost with its worker is recomputed by dask from its task while its future is held."""
+        futures = self.client.map(fn, list(items), retries=RETRIES, pure=False)
+        lights = self.client.map(light, futures, retries=RETRIES, pure=False)
+        try:
+            return futures, _in_order(self._collect(lights, monitor), len(items))
+        except BaseException:
+            self.client.cancel(futures)
+            raise
+
+    def as_done(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> Iterator[Tuple[int, Any]]:
+        """(k, fn(items[k])) as each task completes (each retried RETRIES times); cancellation or an
+        error cancels every task still queued or running."""
+        return self._collect([self.client.submit(fn, item, retries=RETRIES, pure=False) for item in items], monitor)
+
+    def _collect(self, futures: List[Any], monitor: Optional[Monitor]) -> Iterator[Tuple[int, Any]]:
         from distributed import as_completed
 
         mon = as_monitor(monitor)
-        futures = [self.client.submit(fn, item, retries=RETRIES, pure=False) for item in items]
         index = {fut.key: k for k, fut in enumerate(futures)}
-        out: List[Any] = [None] * len(items)
         done = 0
         try:
             ready = as_completed(futures)
@@ -137,13 +180,12 @@ class DaskMapper:
                     time.sleep(POLL_S)
                     continue
                 for fut in ready.next_batch(block=False):
-                    out[index[fut.key]] = fut.result()
+                    yield index[fut.key], fut.result()
                     done += 1
-                mon.progress(done / len(items))
-        except BaseException:
-            self.client.cancel(futures)
-            raise
-        return out
+                mon.progress(done / max(1, len(futures)))
+        finally:
+            if done < len(futures):
+                self.client.cancel(futures)
 
 
 def package_root() -> Tuple[str, Path]:

@@ -87,17 +87,25 @@ def read_survey(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Ca
     return survey, gcps, resolve_camera(first.meta, cfg.camera_file, cfg.hfov_deg)
 
 
-def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None):
-    """Features of every usable frame (run by `mapper`, default threads here); blurred frames
-    (sharpness far below the survey median) become unusable. Returns the features by frame index,
-    the usable flags and the skip reasons."""
+def _light(feats: Features) -> Features:
+    """What the client keeps of a frame's features on a cluster (a mapper task): all but the descriptors."""
+    return feats.without_descriptors()
+
+
+def extract_held(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None):
+    """extract_features() with the full features left where `mapper` computed them: returns the
+    features by frame index (light copies without descriptors on a cluster), their handles (the
+    features themselves in-process, futures on a cluster, for match_frames), the usable flags and
+    the skip reasons."""
     mapper = mapper or ThreadMapper(cfg.workers)
     feats: List[Optional[Features]] = [None] * len(frames)
+    held: List[object] = [None] * len(frames)
     usable = [f.usable for f in frames]
     todo = [f for f in frames if f.usable]
     jobs = [(f.path, cam, cfg.method, cfg.megapixels, cfg.max_keypoints) for f in todo]
-    for f, r in zip(todo, mapper.map(_extract_one, jobs, mon)):
-        feats[f.index] = r
+    handles, lights = mapper.map_held(_extract_one, jobs, _light, mon)
+    for f, h, r in zip(todo, handles, lights):
+        feats[f.index], held[f.index] = r, h
     reasons = {f.index: f.skip_reason for f in frames if not f.usable}
     sharp = np.median([feats[f.index].sharpness for f in todo]) if todo else 0.0
     for f in todo:
@@ -105,6 +113,19 @@ def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: M
             reasons[f.index] = f"blurred (sharpness {feats[f.index].sharpness:.0f} vs survey median {sharp:.0f})"
             usable[f.index] = False
             log.warning("%s skipped: %s", f.name, reasons[f.index])
+    return feats, held, usable, reasons
+
+
+def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None):
+    """Features of every usable frame (run by `mapper`, default threads here); blurred frames
+    (sharpness far below the survey median) become unusable. Returns the features by frame index,
+    the usable flags and the skip reasons."""
+    mapper = mapper or ThreadMapper(cfg.workers)
+    _, held, usable, reasons = extract_held(cfg, frames, cam, mon, mapper)
+    kept = [k for k, h in enumerate(held) if h is not None]
+    feats: List[Optional[Features]] = [None] * len(frames)
+    for k, f in zip(kept, mapper.gather([held[k] for k in kept])):
+        feats[k] = f
     return feats, usable, reasons
 
 
@@ -125,9 +146,11 @@ def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], c
 
 
 def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[bool], cam: Camera,
-              mon: Monitor, mapper=None) -> List[PairMatch]:
+                 mon: Monitor, mapper=None) -> List[PairMatch]:
     """Verified pairs: each frame's descriptor index built once and matched against its candidates
-    (one `mapper` task per frame, default threads here)."""
+    (one `mapper` task per frame, default threads here). `feats` by frame index are the features,
+    or their handles from extract_held (futures on a cluster: the descriptors then move worker to
+    worker, never through here)."""
     mapper = mapper or ThreadMapper(cfg.workers)
     pairs_idx = pairs_to_match(cfg, frames, usable, cam)
     mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
@@ -138,11 +161,18 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     groups: Dict[int, List[int]] = {}
     for i, j in pairs_idx:
         groups.setdefault(i, []).append(j)
-    used = sorted({k for i, js in groups.items() for k in (i, *js)})
-    handle = dict(zip(used, mapper.scatter([feats[k] for k in used])))  # each frame's features sent once
+    handle = _handles(feats, sorted({k for i, js in groups.items() for k in (i, *js)}), mapper)
     jobs = [(i, js, handle[i], [handle[j] for j in js], [tilted_cfg if tilted[i] or tilted[j] else mcfg for j in js],
              cfg.method, (cam.cx, cam.cy)) for i, js in sorted(groups.items())]
     return [p for grp in mapper.map(_match_group, jobs, mon) for p in grp if p is not None]
+
+
+def _handles(feats, used: List[int], mapper) -> Dict[int, object]:
+    """Frame index -> what a match task is given: the features' handle when they are already held
+    where the tasks run (futures), else the features sent there once (mapper.scatter)."""
+    if mapper.distributed and any(isinstance(feats[k], Features) for k in used):
+        return dict(zip(used, mapper.scatter([feats[k] for k in used])))
+    return {k: feats[k] for k in used}
 
 
 def compose(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: List[PairMatch], feats,
@@ -204,12 +234,13 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
 
     with open_mapper(parse_scheduler(cfg.scheduler), cfg.workers) as mapper:  # a cluster lives for these stages
         t = time.perf_counter()
-        feats, usable, reasons = extract_features(cfg, frames, cam, mon.sub(0.02, 0.35), mapper)
+        feats, held, usable, reasons = extract_held(cfg, frames, cam, mon.sub(0.02, 0.35), mapper)
         mon.check()
         timings["features"] = time.perf_counter() - t
 
         t = time.perf_counter()
-        pairs = match_frames(cfg, frames, feats, usable, cam, mon.sub(0.35, 0.6), mapper)
+        pairs = match_frames(cfg, frames, held, usable, cam, mon.sub(0.35, 0.6), mapper)
+        held = None  # the descriptors (here or on the workers) are released once matched
         feats = [f.without_descriptors() if f is not None else None for f in feats]
         mon.check()
         timings["matching"] = time.perf_counter() - t

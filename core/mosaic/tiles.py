@@ -2,15 +2,17 @@
 
 Each worker composites one tile (composite.composite_tile) and writes it as a GeoTIFF under a
 temporary name, renamed when complete, so a task retried after a lost worker never leaves a torn
-tile. This process copies each tile into the final tiled GeoTIFF (window by window, as tiles
-complete), then adds the overviews (and the COG copy) exactly as the in-process path does."""
+tile. This process copies each tile into the final tiled GeoTIFF as it completes (while the
+workers composite the rest), then adds the overviews (and the COG copy) exactly as the in-process
+path does."""
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, List, Optional, Sequence, Tuple
+from typing import Any, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -103,18 +105,20 @@ def composite_tiled(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputG
     folder.mkdir(parents=True, exist_ok=True)
     try:
         shared = mapper.share(TileInputs(list(frames), camera, grid, labels, sg.f, phot, feather_px, blend, crs_wkt))
-        tiles = mapper.map(write_tile, [(t, shared) for t in plan_tiles(grid, folder, tile)], mon.sub(0.1, 0.75))
-        _assemble(tiles, grid, path, crs_wkt, cog, mapper.workers, mon.sub(0.75, 1.0))
+        plan = plan_tiles(grid, folder, tile)
+        with contextlib.closing(mapper.as_done(write_tile, [(t, shared) for t in plan], mon.sub(0.1, 0.8))) as done:
+            _assemble((t for _, t in done), grid, path, crs_wkt, cog, mapper.workers, mon.sub(0.8, 1.0))
     finally:
         shutil.rmtree(folder, ignore_errors=True)
     mon.step(1.0)
     return labels
 
 
-def _assemble(tiles: Sequence[Tile], grid: OutputGrid, path: Path, crs_wkt: Optional[str], cog: bool,
+def _assemble(tiles: Iterable[Tile], grid: OutputGrid, path: Path, crs_wkt: Optional[str], cog: bool,
               threads: int, mon: Monitor) -> None:
-    """The final GeoTIFF from the tile GeoTIFFs (windowed copies), overviews and COG as in-process,
-    written to a temporary name and renamed when complete."""
+    """The final GeoTIFF from the tile GeoTIFFs, each copied into its window as it arrives (while
+    the workers composite the others), then overviews and COG as in-process; written to a
+    temporary name and renamed when complete."""
     import rasterio
     from rasterio.enums import ColorInterp
     from rasterio.windows import Window
@@ -123,9 +127,9 @@ def _assemble(tiles: Sequence[Tile], grid: OutputGrid, path: Path, crs_wkt: Opti
         with rasterio.open(tmp, "w", **mosaic_profile(grid, crs_wkt, grid.cols, grid.rows, grid.affine,
                                                       threads)) as dst:
             dst.colorinterp = [ColorInterp.red, ColorInterp.green, ColorInterp.blue, ColorInterp.alpha]
-            for k, tile in enumerate(tiles):
+            for tile in tiles:
                 with rasterio.open(tile.path) as src:
                     dst.write(src.read(), window=Window(tile.c0, tile.r0, tile.c1 - tile.c0, tile.r1 - tile.r0))
                 Path(tile.path).unlink()
-                mon.step(0.8 * (k + 1) / max(1, len(tiles)))
+        mon.step(0.3)
         finish_geotiff(tmp, overviews=True, cog=cog, workers=threads)
