@@ -232,7 +232,11 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     timings["frames"] = time.perf_counter() - t
     mon.step(0.02)
 
-    with open_mapper(parse_scheduler(cfg.scheduler), cfg.workers) as mapper:  # a cluster lives for these stages
+    scheduler = parse_scheduler(cfg.scheduler)
+    t = time.perf_counter()
+    with open_mapper(scheduler, cfg.workers) as mapper:  # a cluster lives for these stages
+        if scheduler.distributed:
+            timings["cluster"] = time.perf_counter() - t  # its start and the workers' import check
         t = time.perf_counter()
         feats, held, usable, reasons = extract_held(cfg, frames, cam, mon.sub(0.02, 0.35), mapper)
         mon.check()
