@@ -95,6 +95,47 @@ def test_tiles_assemble_to_the_in_process_mosaic(flight, in_process, tmp_path):
     assert np.mean(np.abs(x - y) <= 1) > 0.999 and x[3].sum() > 0.5 * 255 * x[3].size
 
 
+def test_tiles_plan_covers_the_grid_once_in_even_blocks(tmp_path):
+    from types import SimpleNamespace
+
+    from uavmosaic.core.mosaic.tiles import plan_tiles
+
+    for cols, rows, count in ((2250, 3901, 6), (9000, 9000, 4), (300, 200, 6), (5000, 700, 8)):
+        tiles = plan_tiles(SimpleNamespace(cols=cols, rows=rows), tmp_path, 2048, count)
+        cover = np.zeros((rows, cols), int)
+        for t in tiles:
+            cover[t.r0:t.r1, t.c0:t.c1] += 1
+            assert t.r1 - t.r0 <= 2048 and t.c1 - t.c0 <= 2048 and t.r0 % 512 == 0 and t.c0 % 512 == 0
+        assert (cover == 1).all() and len({t.path for t in tiles}) == len(tiles)
+        assert len(tiles) >= min(count, -(-cols // 2048) * -(-rows // 512))  # rows cut finer to reach count
+    widths = {t.c1 - t.c0 for t in plan_tiles(SimpleNamespace(cols=2250, rows=3901), tmp_path, 2048, 6)}
+    assert max(widths) < 2048 and min(widths) > 512  # not a 2048 px tile and a 202 px sliver
+
+
+def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
+    """On a cluster the client holds light copies (no descriptors) and futures; matching on the
+    futures verifies the in-process pairs."""
+    from uavmosaic.core.mosaic import pipeline
+    from uavmosaic.core.mosaic.cluster import Scheduler, open_mapper
+    from uavmosaic.core.progress import Monitor
+
+    cfg = _config(flight, tmp_path / "x.tif", "")
+    survey, _, cam = pipeline.read_survey(cfg)
+    frames = survey.frames
+    ref, usable, _ = pipeline.extract_features(cfg, frames, cam, Monitor())
+    ref_pairs = pipeline.match_frames(cfg, frames, ref, usable, cam, Monitor())
+    with open_mapper(Scheduler("local", 2)) as mapper:
+        feats, held, usable2, _ = pipeline.extract_held(cfg, frames, cam, Monitor(), mapper)
+        assert usable2 == usable
+        assert all(f.descriptors is None and len(f.points) == len(r.points) for f, r in zip(feats, ref))
+        assert {type(h).__name__ for h in held} == {"Future"}
+        pairs = pipeline.match_frames(cfg, frames, held, usable2, cam, Monitor(), mapper)
+        full = mapper.gather(held)
+    assert all(np.array_equal(f.descriptors, r.descriptors) for f, r in zip(full, ref))
+    assert [(p.i, p.j, p.inliers) for p in pairs] == [(p.i, p.j, p.inliers) for p in ref_pairs]
+    assert all(np.allclose(p.transform, q.transform, atol=1e-9) for p, q in zip(pairs, ref_pairs))
+
+
 def test_local_cluster_gives_the_in_process_mosaic(flight, in_process, tmp_path):
     from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 

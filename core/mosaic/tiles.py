@@ -8,6 +8,7 @@ path does."""
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import shutil
 from dataclasses import dataclass
@@ -24,7 +25,9 @@ from .composite import (GDAL_CACHE_BYTES, OutputGrid, PlacedFrame, composite_til
                         seam_labels)
 from .gains import GAINS, Photometry
 
-TILE = 2048  # output pixels each way of a worker's tile (a multiple of the 512 px GeoTIFF block)
+TILE = 2048  # output pixels each way of a worker's tile at most (a multiple of the 512 px GeoTIFF block)
+BLOCK = 512  # the GeoTIFF block and the compositing strip: tile edges fall on it
+PER_WORKER = 3  # tiles per worker at least, where the mosaic allows: the last ones balance the load
 
 
 @dataclass(frozen=True)
@@ -54,10 +57,21 @@ class TileInputs:
     crs_wkt: Optional[str]
 
 
-def plan_tiles(grid: OutputGrid, folder: Path, size: int = TILE) -> List[Tile]:
-    """The tiles covering `grid`, row by row, each named for its window in `folder`."""
-    return [Tile(r, min(grid.rows, r + size), c, min(grid.cols, c + size), str(folder / f"tile_{r}_{c}.tif"))
-            for r in range(0, grid.rows, size) for c in range(0, grid.cols, size)]
+def plan_tiles(grid: OutputGrid, folder: Path, size: int = TILE, count: int = 1) -> List[Tile]:
+    """Tiles of at most `size` px each way covering `grid`, row by row, each named for its window in
+    `folder`: of even sizes (edges on the 512 px block and strip grid), and at least `count` of them
+    where the grid is tall enough, so that no worker idles while another composites a big last tile."""
+    unit = min(BLOCK, size)
+    across = math.ceil(grid.cols / size)
+    down = max(math.ceil(grid.rows / size), math.ceil(count / across))
+    return [Tile(r0, r1, c0, c1, str(folder / f"tile_{r0}_{c0}.tif"))
+            for r0, r1 in _spans(grid.rows, down, size, unit) for c0, c1 in _spans(grid.cols, across, size, unit)]
+
+
+def _spans(n: int, parts: int, size: int, unit: int) -> List[Tuple[int, int]]:
+    """[a, b) spans cutting 0..n into about `parts` pieces of a multiple of `unit`, at most `size`."""
+    step = min(size, max(unit, math.ceil(math.ceil(n / parts) / unit) * unit))
+    return [(a, min(n, a + step)) for a in range(0, n, step)]
 
 
 def mosaic_profile(grid: OutputGrid, crs_wkt: Optional[str], width: int, height: int, transform,
@@ -105,7 +119,7 @@ def composite_tiled(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputG
     folder.mkdir(parents=True, exist_ok=True)
     try:
         shared = mapper.share(TileInputs(list(frames), camera, grid, labels, sg.f, phot, feather_px, blend, crs_wkt))
-        plan = plan_tiles(grid, folder, tile)
+        plan = plan_tiles(grid, folder, tile, PER_WORKER * mapper.workers)
         with contextlib.closing(mapper.as_done(write_tile, [(t, shared) for t in plan], mon.sub(0.1, 0.8))) as done:
             _assemble((t for _, t in done), grid, path, crs_wkt, cog, mapper.workers, mon.sub(0.8, 1.0))
     finally:
