@@ -114,6 +114,7 @@ class ThreadMapper:
 
 
 def _in_order(pairs: Iterator[Tuple[int, Any]], n: int) -> List[Any]:
+    """The values of (k, value) pairs arriving in any order, as a list indexed by k."""
     out: List[Any] = [None] * n
     for k, value in pairs:
         out[k] = value
