@@ -2,17 +2,22 @@
 
     python bench/scheduler.py                    # 200 photos of 640x480, in-process vs local:2
     python bench/scheduler.py --photos 60 --size 800 600 --workers 2 3
+    python bench/scheduler.py --repeat 2 --flight /tmp/f200   # two interleaved rounds, flight kept
 
 Each run is a fresh interpreter, so the cluster's start and stop are in its wall time. Prints the
-wall time, stage times, photos/s, the ratio to in-process and the two mosaics' difference (shift by
-phase correlation, in output pixels = GSD, and the accuracy against the simulator's truth). Asserts
-nothing; on a shared machine the figures are noisy, the same-run ratio less so.
+wall time, the CPU time of the run and all its processes (cluster workers included: the measure
+other jobs on a shared machine disturb least), stage times, photos/s, the ratios to in-process and
+the two mosaics' difference (shift by phase correlation, in output pixels = GSD, and the accuracy
+against the simulator's truth). Asserts nothing; on a shared machine the figures are noisy, the
+same-run ratio less so.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
+import resource
 import sys
 import tempfile
 from pathlib import Path
@@ -51,40 +56,65 @@ print(json.dumps({"shift_px": float(np.hypot(dx, dy)), "origin_px": float(np.hyp
 """
 
 
+def _timed(code: str, *args: str) -> dict:
+    """_child() plus the CPU seconds (user + system) of the child and every process it waited for."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    res = _child(code, *args)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    res["cpu_s"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return res
+
+
+def _simulate(photos: int, size, folder: Path) -> int:
+    """A simulated flight of about `photos` photos in `folder`; returns the photo count."""
+    lines = max(2, round(math.sqrt(photos / 4)))
+    sim = _child(SIMULATE, str(lines), str(max(2, round(photos / lines))), str(folder),
+                 json.dumps({"width": size[0], "height": size[1], "seed": 3}))
+    if "error" in sim:
+        raise SystemExit(f"simulation failed: {sim['error']}")
+    return sim["frames"]
+
+
+def _report(name: str, res: dict, n: int, load: float, base: dict) -> None:
+    """One run's lines: wall, CPU, photos/s, accuracy, ratios to the in-process run of its round, stages."""
+    stages = "  ".join(f"{k} {v:.1f}" for k, v in res["timings"].items())
+    ratio = "" if base is res else (f"  x{res['wall_s'] / base['wall_s']:.2f} of in-process wall, "
+                                    f"x{res['cpu_s'] / base['cpu_s']:.2f} of its CPU")
+    print(f"{name:>11}: wall {res['wall_s']:.1f} s (build {res['seconds']:.1f} s), CPU {res['cpu_s']:.1f} s, "
+          f"{n / res['wall_s']:.2f} photos/s, placed {res['placed']}, relative error {res['relative_gsd']:.3f} GSD"
+          f"{ratio}\n{'':>13}stages: {stages}  (load average {load:.1f} before the run)")
+    if base is not res:
+        diff = _child(SHIFT, str(res["out"]), str(base["out"]))
+        print(f"{'':>13}vs in-process: shift {diff.get('shift_px', float('nan')):.3f} GSD, origin "
+              f"{diff.get('origin_px', float('nan')):.3f} GSD, identical pixels {diff.get('same_pixels', 0):.4f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--photos", type=int, default=200)
     ap.add_argument("--size", type=int, nargs=2, default=(640, 480), metavar=("W", "H"))
     ap.add_argument("--workers", type=int, nargs="+", default=[2], help="N of each local:N to run")
+    ap.add_argument("--repeat", type=int, default=1, help="rounds of in-process then each local:N (load varies)")
+    ap.add_argument("--flight", help="a simulated flight folder to reuse (made there when absent)")
     args = ap.parse_args()
-    lines = max(2, round(math.sqrt(args.photos / 4)))
-    per_line = max(2, round(args.photos / lines))
     work = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-sched-"))
-    flight = work / "flight"
-    sim = _child(SIMULATE, str(lines), str(per_line), str(flight),
-                 json.dumps({"width": args.size[0], "height": args.size[1], "seed": 3}))
-    if "error" in sim:
-        raise SystemExit(f"simulation failed: {sim['error']}")
-    n = sim["frames"]
-    print(f"{n} photos of {args.size[0]}x{args.size[1]} ({lines} lines), {work}")
+    flight = Path(args.flight) if args.flight else work / "flight"
+    n = len(list((flight / "images").iterdir())) if (flight / "images").is_dir() else \
+        _simulate(args.photos, args.size, flight)
+    print(f"{n} photos, {flight}; CPU = user + system seconds of the run's processes (workers included)")
     runs = [("in-process", "")] + [(f"local:{k}", f"local:{k}") for k in args.workers]
-    base = None
-    for name, scheduler in runs:
-        out = work / f"mosaic_{name.replace(':', '')}.tif"
-        res = _child(RUN, str(flight), str(out), scheduler)
-        if "error" in res:
-            print(f"{name:>11}: failed: {res['error']}")
-            continue
-        stages = "  ".join(f"{k} {v:.1f}" for k, v in res["timings"].items())
-        ratio = "" if base is None else f"  x{res['wall_s'] / base['wall_s']:.2f} of in-process wall"
-        print(f"{name:>11}: wall {res['wall_s']:.1f} s (build {res['seconds']:.1f} s), {n / res['wall_s']:.2f} photos/s, "
-              f"placed {res['placed']}, relative error {res['relative_gsd']:.3f} GSD{ratio}\n{'':>13}stages: {stages}")
-        if base is None:
-            base = {**res, "out": out}
-        else:
-            diff = _child(SHIFT, str(out), str(base["out"]))
-            print(f"{'':>13}vs in-process: shift {diff.get('shift_px', float('nan')):.3f} GSD, origin "
-                  f"{diff.get('origin_px', float('nan')):.3f} GSD, identical pixels {diff.get('same_pixels', 0):.4f}")
+    for round_ in range(args.repeat):
+        base = None
+        for name, scheduler in runs:
+            out = work / f"mosaic_{name.replace(':', '')}_{round_}.tif"
+            load = os.getloadavg()[0]
+            res = _timed(RUN, str(flight), str(out), scheduler)
+            if "error" in res:
+                print(f"{name:>11}: failed: {res['error']}")
+                continue
+            res["out"] = out
+            base = base or res
+            _report(name, res, n, load, base)
 
 
 if __name__ == "__main__":
