@@ -1,14 +1,16 @@
 """Live mosaic figures: latency of one photo into the preview, sustained photos/s, memory over a long run.
 
     python bench/live.py                      # 2 x 12 frames of 1600x1200 at 0.6 MP, SIFT and ORB
-    python bench/live.py --memory 300         # RSS after every photo over a 300-photo run
+    python bench/live.py --memory 300         # only RSS over a 300-photo run of a 10 x 30 simulated flight
 
 Latency is one photo through receive + read_photo + register (features, reduced copy, matching,
 placement, preview tile and footprints) on one thread, with its CPU time, the two halves, and the
-feature extraction alone beside it (same run: the ratio is what survives a busy machine). Sustained rate: run_live on a folder filled at once (watcher
-included), photos over the time from start to the last preview update. The memory run feeds the
-simulated photos again and again in order (simulating 300 frames of this size takes ~4 s each), so every
-photo adds its features, pairs and tile as a new frame would.
+feature extraction alone beside it (same run: the ratio is what survives a busy machine). Sustained rate:
+run_live on a folder filled at once (watcher included), photos over the time from start to the last
+preview update. The memory run feeds distinct photos of a longer simulated flight (`--memory-flight`,
+10 lines x 30 by default: ~10 min to simulate once, then cached). Re-feeding the same 24 photos is not
+fair: every copy lies under every earlier copy, so each tile draws them all and each copy matches its
+twins with every keypoint an inlier.
 Prints figures; asserts nothing. Timings on a shared machine are noisy: compare figures of one run.
 """
 from __future__ import annotations
@@ -139,22 +141,45 @@ def paced(images: Path, method: str, out: Path, rate: float) -> None:
           f"p90 {_pct(lat, 90):.2f} s, last {lat[-1]:.2f} s (stable time 0.05 s included)")
 
 
+def _held_mb(state) -> str:
+    """What the live state holds in arrays: features in memory, point pairs of the pairs."""
+    def nb(a) -> int:
+        return 0 if a is None else a.nbytes
+
+    feats = sum(nb(f.points) + nb(f.descriptors) + nb(f.thumbnail) for f in state.feats if f is not None)
+    pairs = sum(nb(p.src) + nb(p.dst) + nb(p.disparity_at) + nb(p.disparity) for p in state.pairs)
+    return (f"features {feats / 1e6:.1f} MB ({len(state.spilled)} spilled), {len(state.pairs)} pairs "
+            f"{pairs / 1e6:.1f} MB")
+
+
+def _refine_s(state) -> float:
+    return state.refine_s[-1] if state.refine_s else float("nan")
+
+
 def memory(images: Path, count: int, method: str, out: Path) -> None:
     from uavmosaic.core.mosaic import live
     from uavmosaic.core.mosaic.config import MosaicConfig
 
-    photos = sorted(images.iterdir())
+    photos = sorted(images.iterdir())[:count]
     cfg = MosaicConfig(images=str(images), output=str(out / "memory.tif"), method=method, workers=1)
     lcfg = live.LiveConfig(cfg, refine_every=10)
     state = live.LiveState()
-    rss = []
-    for i in range(count):
-        live.add_photo(lcfg, state, photos[i % len(photos)])
+    rss, took, refine = [], [], []
+    for i, p in enumerate(photos):
+        t, n = time.perf_counter(), state.refinements
+        live.add_photo(lcfg, state, p)
+        took.append(time.perf_counter() - t)
+        if state.refinements > n:
+            refine.append(took[-1])
         rss.append(_rss_mb())
-        if (i + 1) % 50 == 0:
-            print(f"  {i + 1} photos: RSS {rss[-1]:.0f} MB")
-    print(f"memory over {count} photos ({method}): RSS after 20 {rss[min(19, count - 1)]:.0f} MB, "
-          f"after {count} {rss[-1]:.0f} MB, growth {(rss[-1] - rss[min(19, count - 1)]) / max(1, count - 20):.2f} MB/photo")
+        if (i + 1) in (20, 50, 150, 300) or (i + 1) % 100 == 0:
+            print(f"  {i + 1} photos: RSS {rss[-1]:.0f} MB; {_held_mb(state)}; placed {len(state.ground)}; "
+                  f"photo median {_pct(took[-20:], 50):.2f} s, last refining photo "
+                  f"{refine[-1] if refine else float('nan'):.2f} s (refinement {_refine_s(state):.2f} s)", flush=True)
+    live.remove_reduced(lcfg.preview_path)
+    n = len(photos)
+    print(f"memory over {n} distinct photos ({method}): RSS after 50 {rss[min(49, n - 1)]:.0f} MB, "
+          f"after {n} {rss[-1]:.0f} MB, growth {(rss[-1] - rss[min(49, n - 1)]) / max(1, n - 50):.2f} MB/photo")
 
 
 def main() -> None:
@@ -164,6 +189,7 @@ def main() -> None:
     ap.add_argument("--methods", nargs="+", default=["sift", "orb"])
     ap.add_argument("--rate", type=float, default=3.0, help="photos/s of the paced feed (0: none)")
     ap.add_argument("--memory", type=int, default=0, help="photos of the memory run (0: none)")
+    ap.add_argument("--memory-flight", default="10x30", help="LINESxPER_LINE of the memory run's flight")
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-live"))
     args = ap.parse_args()
     _import_package()
@@ -171,13 +197,14 @@ def main() -> None:
     cache.mkdir(parents=True, exist_ok=True)
     images = _flight(cache, args.lines, args.per_line)
     out = Path(tempfile.mkdtemp(prefix="live-out-", dir=cache))
-    for method in args.methods:
+    for method in args.methods if not args.memory else []:
         latency(images, method, out)
         sustained(images, method, out)
         if args.rate:
             paced(images, method, out, args.rate)
     if args.memory:
-        memory(images, args.memory, args.methods[-1], out)
+        lines, per_line = (int(v) for v in args.memory_flight.lower().split("x"))
+        memory(_flight(cache, lines, per_line), args.memory, args.methods[-1], out)
     shutil.rmtree(out, ignore_errors=True)
 
 

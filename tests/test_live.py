@@ -193,3 +193,47 @@ def test_preview_from_reduced_copies_matches_the_truth(live_run, flight):
     assert acc.windows >= 20, acc
     assert acc.relative_rmse_m <= 1.0 * acc.gsd_m and acc.absolute_rmse_m <= 1.5 * acc.gsd_m, acc
     assert not (lcfg.preview_path.with_name(lcfg.preview_path.stem + "_tiles") / "reduced").exists()
+
+
+def _live_centres(flight, out: Path, window: int):
+    """Frame centres (CRS metres) after add_photo over the flight, refining every 3 frames over a
+    window of `window` frames; with the state (spilled features, light pairs)."""
+    from uavmosaic.core.mosaic import live
+
+    cfg = MosaicConfig(images=flight.images_dir, output=str(out / f"w{window}.tif"), camera_file=flight.camera_json,
+                       workers=1)
+    lcfg = LiveConfig(cfg, refine_every=3, refine_window=window)
+    state = live.LiveState()
+    for p in _photos(flight):
+        live.add_photo(lcfg, state, p)
+    cam = state.camera
+    centres = {k: (W @ [cam.cx, cam.cy, 1.0])[:2] for k, W in state.shifted().items()}
+    return centres, state, lcfg
+
+
+def test_windowed_refinement_and_spilled_features_keep_the_placement(flight, tmp_path: Path):
+    """Features of frames out of the recent window live in .npz files (read back for the other line's
+    GPS-near matches), and a refinement re-solves only a window of frames: the frames stay as close to
+    the simulator's camera centres as with refinements over all frames (within half a GSD, RMS)."""
+    import json
+
+    import numpy as np
+
+    from uavmosaic.core.mosaic import live
+
+    truth = {f["index"]: np.array(f["centre"][:2]) for f in json.loads(Path(flight.poses_json).read_text())["frames"]}
+    full, _, _ = _live_centres(flight, tmp_path, 100)
+    windowed, state, lcfg = _live_centres(flight, tmp_path, 5)
+    assert set(windowed) == set(full) and len(full) == flight.frames
+
+    def rms(centres) -> float:
+        return float(np.sqrt(np.mean([np.sum((centres[k] - truth[k]) ** 2) for k in centres])))
+
+    assert rms(windowed) <= rms(full) + 0.5 * flight.frame_gsd, (rms(windowed), rms(full))
+    assert state.spilled and all(state.feats[i].descriptors is None for i in state.spilled)
+    back = live._features(state, min(state.spilled))
+    assert back.descriptors is not None and len(back.points) == len(back.descriptors) > 100
+    assert any(abs(p.i - p.j) > lcfg.mosaic.neighbours for p in state.pairs)  # other line, matched when spilled
+    assert any(not len(p.src) for p in state.pairs)  # point pairs of old pairs dropped
+    live.remove_reduced(lcfg.preview_path)
+    assert not (live.tiles_folder(lcfg.preview_path) / "features").exists()

@@ -22,18 +22,21 @@ import numpy as np
 
 from . import layers
 from . import placement
+from . import transforms
 from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
 from ..errors import FileFormatError, InputError, RegistrationError
+from ..fileio import atomic_path
 from ..geo import from_lonlat, utm_crs
 from ..io.watch import FolderWatcher
 from ..progress import Monitor, as_monitor
+from .composite import frame_outline
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, frame_reason, load_survey, off_nadir_deg, read_frame_meta
 from .matching import MatchConfig, PairMatch, build_index, match_pair
 from .pipeline import TILTED_DEG, MosaicResult, compose, extract_features, match_frames, write_layers
-from .preview import Preview, reduce_photo, reduced_path, remove_reduced
+from .preview import Preview, reduce_photo, reduced_path, remove_reduced, tiles_folder
 from .report import run_report
 from .solve import anchor, gcp_observations, gcp_residuals, place_frames
 
@@ -56,11 +59,13 @@ class LiveConfig:
     stable_s: float = 0.5
     preview_factor: float = 4.0  # preview pixel = this many frame GSDs (a 1600 x 1200 frame: a ~400 x 300 tile)
     refresh_per_photo: int = 2  # tiles of frames moved by a refinement re-composited with each new photo
+    refine_window: int = 40  # a refinement re-solves the last this many frames (older linked ones held)
 
     def __post_init__(self) -> None:
         for name, value, ok, want in (
                 ("IDLE_TIMEOUT", self.idle_timeout_s, self.idle_timeout_s > 0, "positive (seconds)"),
                 ("REFINE_EVERY", self.refine_every, self.refine_every >= 1, "at least 1 frame"),
+                ("refinement window", self.refine_window, self.refine_window >= 2, "at least 2 frames"),
                 ("poll interval", self.poll_s, self.poll_s > 0, "positive (seconds)"),
                 ("stable time", self.stable_s, self.stable_s >= 0, "0 or more seconds"),
                 ("preview factor", self.preview_factor, self.preview_factor >= 1, "1 or more")):
@@ -98,7 +103,8 @@ class LiveState:
     """Everything the loop knows; frame indices follow arrival order."""
 
     frames: List[Frame] = field(default_factory=list)
-    feats: List[Optional[Features]] = field(default_factory=list)
+    feats: List[Optional[Features]] = field(default_factory=list)  # older frames: light (points spilled)
+    spilled: Dict[int, Path] = field(default_factory=dict)  # frame -> .npz of its points and descriptors
     reasons: Dict[int, str] = field(default_factory=dict)  # frames left out (read problems, blur)
     pairs: List[PairMatch] = field(default_factory=list)
     ground: Dict[int, np.ndarray] = field(default_factory=dict)  # placed frames, local ground transforms
@@ -115,6 +121,7 @@ class LiveState:
     small: Dict[int, str] = field(default_factory=dict)  # reduced copies of the photos (preview tiles)
     stale: List[int] = field(default_factory=list)  # placed frames whose tiles a refinement left behind
     latencies: List[float] = field(default_factory=list)
+    refine_s: List[float] = field(default_factory=list)  # duration of each refinement
     footprints_due: bool = False  # the preview footprints layer is behind the placed frames
     full_update_at: float = float("-inf")  # when stale tiles and footprints were last brought up to date
 
@@ -195,11 +202,47 @@ def _match_new(cfg: MosaicConfig, state: LiveState, k: int) -> int:
         return (off_nadir_deg(state.frames[i].meta) or 0.0) > TILTED_DEG
 
     index = build_index(fk, cfg.method)
-    found = [match_pair(k, i, fk, state.feats[i], tilted_cfg if tilted(k) or tilted(i) else mcfg, index,
+    found = [match_pair(k, i, fk, _features(state, i), tilted_cfg if tilted(k) or tilted(i) else mcfg, index,
                         (cam.cx, cam.cy)) for i in _candidates(cfg, state, k)]
     found = [p for p in found if p is not None]
     state.pairs.extend(found)
     return len(found)
+
+
+def _features(state: LiveState, i: int) -> Features:
+    """Frame i's features, read back from its spill file when they left memory."""
+    if i not in state.spilled:
+        return state.feats[i]
+    with np.load(state.spilled[i]) as data:
+        return replace(state.feats[i], points=data["points"], descriptors=data["descriptors"])
+
+
+def spill_old(lcfg: LiveConfig, state: LiveState, k: int) -> None:
+    """Bound memory by the window, not the run: the points and descriptors of frames that left the
+    recent window (`neighbours` frames behind k) go to a .npz beside the preview tiles, read back only
+    when a GPS-near frame of a later line needs them; the point pairs of pairs whose two frames are
+    older than the refinement window (no later refinement reads them) are dropped, their scores kept."""
+    old = k - max(2, lcfg.mosaic.neighbours)
+    folder = tiles_folder(lcfg.preview_path) / "features"
+    for i in range(max(0, old - 4), old):
+        f = state.feats[i]
+        if f is None or i in state.spilled or f.descriptors is None:
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        target = folder / f"frame{i:05d}.npz"
+        with atomic_path(target) as tmp:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, points=f.points, descriptors=f.descriptors)
+        state.spilled[i] = target
+        state.feats[i] = replace(f, points=np.zeros((0, 2)), descriptors=None, thumbnail=np.zeros((0, 0), np.float32))
+    window = _window(lcfg, state)[0]
+    cut = window[0] if window else 0
+    for n, p in enumerate(state.pairs):
+        if p.i < cut and p.j < cut and len(p.src) and p.i in state.ground and p.j in state.ground:
+            state.pairs[n] = replace(p, src=_EMPTY, dst=_EMPTY, disparity_at=_EMPTY, disparity=_EMPTY)
+
+
+_EMPTY = np.zeros((0, 2))
 
 
 def _priors(cfg: MosaicConfig, state: LiveState, members) -> List[placement.Prior]:
@@ -241,22 +284,56 @@ def _chain_waiting(state: LiveState) -> List[int]:
     return added
 
 
+def _window(lcfg: LiveConfig, state: LiveState) -> Tuple[List[int], List[int]]:
+    """The frames a refinement re-solves (the last `refine_window` registered) and the older placed
+    frames linked to them, held where they are."""
+    ready = [f.index for f in state.frames if f.index not in state.reasons and state.feats[f.index] is not None]
+    window = ready[-lcfg.refine_window:]
+    first = window[0] if window else 0
+    held = sorted({i for p in state.pairs for i, j in ((p.i, p.j), (p.j, p.i))
+                   if j >= first and i < first and i in state.ground})
+    return window, held
+
+
+def _hold(sol_W: Dict[int, np.ndarray], ground: Dict[int, np.ndarray], held: Sequence[int], cam: Camera) -> np.ndarray:
+    """The similarity taking the window's solution onto the held frames (their outline corners)."""
+    both = [k for k in held if k in sol_W and k in ground]
+    if not both:
+        return np.eye(3)
+    corners = frame_outline(cam, 1)
+    src = np.vstack([transforms.apply(sol_W[k], corners) for k in both])
+    dst = np.vstack([transforms.apply(ground[k], corners) for k in both])
+    return transforms.similarity_lsq(src, dst)
+
+
 def _refine(lcfg: LiveConfig, state: LiveState) -> None:
-    """The batch placement over all frames registered so far (similarity refinement, no tilt: fast
-    enough to repeat; frames still being read are left to the next one). Frames it cannot place wait again; the tiles of frames that moved become stale."""
+    """The batch placement (similarity refinement, no tilt) over the last `refine_window` frames
+    registered plus the older frames linked to them: the cost is bounded by the window, not the run
+    (frames still being read are left to the next one; the final mosaic is the batch solve of all).
+    With GPS the window is anchored by its own positions (fitting it onto the held frames would chain
+    their errors along the flight); without, it is fitted onto the held frames, which stay where they are.
+    Window frames it cannot place wait again; the tiles of frames that moved become stale."""
+    t = time.perf_counter()
     cfg = replace(lcfg.mosaic, estimate_tilt=False)
     survey = Survey(state.frames, state.crs, state.origin)
-    usable = [f.index not in state.reasons and state.feats[f.index] is not None for f in state.frames]
-    sol = place_frames(cfg, survey, state.camera, state.pairs, usable, dict(state.reasons))
+    window, held = _window(lcfg, state)
+    members = set(window) | set(held)
+    usable = [f.index in members for f in state.frames]
+    inside = set(window)
+    pairs = [p for p in state.pairs if p.i in members and p.j in members and (p.i in inside or p.j in inside)
+             and len(p.src)]
+    sol = place_frames(cfg, survey, state.camera, pairs, usable, dict(state.reasons))
     if not sol.transforms:
         return
-    for k in set(state.ground) - set(sol.transforms):
+    A = _hold(sol.transforms, state.ground, held, state.camera) if state.crs is None else np.eye(3)
+    for k in set(state.ground) & inside - set(sol.transforms):
         state.ground.pop(k)
         if state.preview is not None:
             state.preview.drop(k)
-    state.ground.update(sol.transforms)
+    state.ground.update({k: A @ W for k, W in sol.transforms.items() if k in inside})
     state.refinements += 1
     state.since_refine = 0
+    state.refine_s.append(time.perf_counter() - t)
     if state.preview is not None:
         ground = state.shifted()
         state.stale = [k for k in sorted(ground) if state.preview.moved(k, ground[k])]
@@ -316,6 +393,7 @@ def register(lcfg: LiveConfig, state: LiveState, k: int, feats: Features, small:
     state.feats[k] = feats
     state.small[k] = small
     _match_new(cfg, state, k)
+    spill_old(lcfg, state, k)
     before = set(state.waiting) - {k}
     placed = _chain_waiting(state) if state.ground else _seed(cfg, state, k)
     for i in placed:

@@ -29,7 +29,8 @@ REDUCED_FLAGS = {2: cv2.IMREAD_REDUCED_COLOR_2, 4: cv2.IMREAD_REDUCED_COLOR_4, 8
 
 
 def tiles_folder(preview: Path) -> Path:
-    """The folder of the preview's tiles (and, under reduced/, the reduced copies of the photos)."""
+    """The folder of the preview's tiles (under reduced/ the reduced copies of the photos, under
+    features/ the spilled features of older frames)."""
     return preview.with_name(preview.stem + "_tiles")
 
 
@@ -38,12 +39,14 @@ def reduced_path(preview: Path, k: int) -> Path:
 
 
 def remove_reduced(preview: Path) -> None:
-    """Delete the reduced copies once the run is over (the tiles stay, the VRT needs them)."""
-    folder = tiles_folder(preview) / "reduced"
-    for f in folder.glob("frame*.jpg"):
-        f.unlink(missing_ok=True)
-    if folder.is_dir() and not any(folder.iterdir()):
-        folder.rmdir()
+    """Delete the reduced copies and the spilled features once the run is over (the tiles stay, the
+    VRT needs them)."""
+    for sub, pattern in (("reduced", "frame*.jpg"), ("features", "frame*.npz")):
+        folder = tiles_folder(preview) / sub
+        for f in folder.glob(pattern):
+            f.unlink(missing_ok=True)
+        if folder.is_dir() and not any(folder.iterdir()):
+            folder.rmdir()
 
 
 def reduced_camera(camera: Camera, shrink: float) -> Camera:
@@ -98,6 +101,7 @@ class Preview:
     tiles: Dict[int, Tile] = field(default_factory=dict)
     order: List[int] = field(default_factory=list)  # frame indices in the order their tiles are drawn
     _version: int = 0
+    _boxes: Dict[int, tuple] = field(default_factory=dict)  # frame -> (ground transform, footprint box)
 
     @property
     def folder(self) -> Path:
@@ -123,7 +127,8 @@ class Preview:
         self.folder.mkdir(parents=True, exist_ok=True)
         small = reduced_camera(self.camera, self.shrink)
         from_small = np.linalg.inv(_to_reduced(self.camera, small))
-        boxes = {i: _box(self.outline(W)) for i, W in ground.items()}
+        boxes = {i: self._box(i, W) for i, W in ground.items()}
+        old_paths = []
         for k in ks:
             grid = grid_for([ground[k]], self.camera, self.gsd)
             near = [i for i in ground if _overlaps(boxes[i], boxes[k])]
@@ -139,13 +144,25 @@ class Preview:
             if k in self.order:
                 self.order.remove(k)
             self.order.append(k)
-            self.write_vrt()
             if old is not None:
-                old.path.unlink(missing_ok=True)
+                old_paths.append(old.path)
+        self.write_vrt()
+        for path in old_paths:
+            path.unlink(missing_ok=True)
+
+    def _box(self, k: int, W: np.ndarray) -> np.ndarray:
+        """Bounding box of frame k's footprint under W, kept while W stays the same (an update
+        then costs the frames it composites, not an outline of every placed frame)."""
+        got = self._boxes.get(k)
+        if got is None or not np.array_equal(got[0], W):
+            got = (W.copy(), _box(self.outline(W)))
+            self._boxes[k] = got
+        return got[1]
 
     def drop(self, k: int) -> None:
         """Remove frame k's tile (the frame is no longer placed)."""
         tile = self.tiles.pop(k, None)
+        self._boxes.pop(k, None)
         if tile is not None:
             self.order.remove(k)
             self.write_vrt()
