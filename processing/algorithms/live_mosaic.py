@@ -32,8 +32,8 @@ class LiveMosaic(BuildOrthomosaic):
         "short": "Grows an orthomosaic while the photos arrive in a folder (a drone's downlink, a card reader): "
         "each photo, once its size has been stable for half a second, gets its features, is matched with the "
         "recent and the GPS-near earlier frames, placed, and composited into a preview QGIS can show during "
-        "the flight; every REFINE_EVERY placed frames all frames are refined together and the preview tiles "
-        "of frames that moved are redrawn. Temporary names (*.part, *.tmp), hidden files, non-photos and "
+        "the flight; every REFINE_EVERY placed frames the last 40 frames are refined together (older frames stay "
+        "where they are) and the preview tiles of frames that moved are redrawn. Temporary names (*.part, *.tmp), hidden files, non-photos and "
         "duplicates are left out, and undecodable photos skipped, each with the reason in the log and the "
         "report; a photo without an overlapping neighbour yet waits for a later one. When no photo has "
         "arrived for IDLE_TIMEOUT seconds, or on cancel, the final mosaic, footprints and report are written "
@@ -45,8 +45,9 @@ class LiveMosaic(BuildOrthomosaic):
         "<preview>_footprints.gpkg. Empty: <mosaic>_preview.vrt beside the mosaic.",
         "IDLE_TIMEOUT": "The run ends when no photo has arrived for this many seconds; the final mosaic is "
         "then written.",
-        "REFINE_EVERY": "Refine the placement of all frames together (the global least-squares refinement of "
-        "Build orthomosaic, without tilt) every this many newly placed frames.",
+        "REFINE_EVERY": "Refine the placement of the last 40 frames together (the global least-squares refinement "
+        "of Build orthomosaic, without tilt; older frames stay where they are) every this many newly placed "
+        "frames; the final mosaic refines all frames.",
     }
 
     def initAlgorithm(self, config: Optional[Dict[str, Any]] = None) -> None:  # noqa: N802
