@@ -25,7 +25,7 @@ from . import placement
 from . import transforms
 from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
-from ..errors import FileFormatError, InputError, RegistrationError
+from ..errors import FileFormatError, InputError
 from ..fileio import atomic_path
 from ..geo import from_lonlat, utm_crs
 from ..io.watch import FolderWatcher
@@ -33,12 +33,11 @@ from ..progress import Monitor, as_monitor
 from .composite import frame_outline
 from .config import MosaicConfig
 from .features import Features, extract
-from .frames import Frame, Survey, frame_reason, load_survey, off_nadir_deg, read_frame_meta
+from .frames import Frame, Survey, frame_reason, off_nadir_deg, read_frame_meta
 from .matching import MatchConfig, PairMatch, build_index, match_pair
-from .pipeline import TILTED_DEG, MosaicResult, compose, extract_features, match_frames, write_layers
+from .pipeline import TILTED_DEG, MosaicResult, build_orthomosaic
 from .preview import Preview, reduce_photo, reduced_path, remove_reduced, tiles_folder
-from .report import run_report
-from .solve import anchor, gcp_observations, gcp_residuals, place_frames
+from .solve import anchor, place_frames
 
 log = logging.getLogger(__name__)
 
@@ -416,68 +415,6 @@ def add_photo(lcfg: LiveConfig, state: LiveState, path: Path) -> List[int]:
     return register(lcfg, state, frame.index, *read_photo(lcfg, state.camera, frame))
 
 
-def _read_survey(cfg: MosaicConfig, paths: Sequence[str]):
-    """pipeline.read_survey over the photos received (not the whole folder)."""
-    survey = load_survey(cfg.images, cfg.max_tilt_deg, cfg.height_m, cfg.output_crs(), paths=paths)
-    if not cfg.use_gps:
-        survey = Survey([replace(f, xy=None) for f in survey.frames], None, np.zeros(2))
-    gcps = None
-    if cfg.gcp_file:
-        survey, gcps = gcp_observations(cfg.gcp_file, survey)
-    first = next((f for f in survey.frames if f.usable), survey.frames[0])
-    return survey, gcps, resolve_camera(first.meta, cfg.camera_file, cfg.hfov_deg)
-
-
-def finish(cfg: MosaicConfig, paths: Sequence[str], monitor: Optional[Monitor] = None,
-           live: Optional[dict] = None) -> MosaicResult:
-    """The batch stages, in build_orthomosaic's order, on `paths`; `live` is added to the report."""
-    mon = as_monitor(monitor)
-    timings: Dict[str, float] = {}
-    t = time.perf_counter()
-    survey, gcps, cam = _read_survey(cfg, paths)
-    frames = survey.frames
-    feats, usable, reasons = extract_features(cfg, frames, cam, mon.sub(0.0, 0.3))
-    timings["features"] = time.perf_counter() - t
-    t = time.perf_counter()
-    pairs = match_frames(cfg, frames, feats, usable, cam, mon.sub(0.3, 0.55))
-    feats = [f.without_descriptors() if f is not None else None for f in feats]
-    timings["matching"] = time.perf_counter() - t
-    t = time.perf_counter()
-    sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
-    timings["placement"] = time.perf_counter() - t
-    if not sol.transforms:
-        raise RegistrationError(f"no photo received in {cfg.images} could be placed: " +
-                                "; ".join(f"{frames[k].name}: {r}" for k, r in sorted(reasons.items())[:5]))
-    cam = sol.camera
-    camera_out = str(cam.save(cfg.camera_out)) if (sol.calibration is not None and sol.calibration.camera
-                                                   is not None and cfg.camera_out) else None
-    t = time.perf_counter()
-    done = compose(cfg, survey, cam, pairs, feats, sol, mon.sub(0.6, 0.95))
-    timings["compositing"] = time.perf_counter() - t
-    fp, sm, dm, csv_path = write_layers(cfg, frames, sol, pairs, reasons, done)
-    report_path = Path(cfg.report) if cfg.report else Path(cfg.output).with_suffix(".json")
-    report = run_report(cfg, survey, cam, pairs, done.ground, sol.segments, reasons, done.placed, done.grid,
-                        done.gains, timings, gcp_residuals(gcps or [], sol.transforms, sol.surfaces, cam, frames),
-                        sol.calibration.to_dict() if sol.calibration is not None else None)
-    _write_report(report, report_path, live or {})
-    mon.progress(1.0)
-    n_placed = len(done.placed)
-    return MosaicResult(str(Path(cfg.output)), str(report_path), fp, sm, str(csv_path), dm, n_placed,
-                        len(frames) - n_placed, report.crs, done.grid.gsd, timings, cfg.dsm, camera_out)
-
-
-def _write_report(report, path: Path, live: dict) -> None:
-    """The batch report plus a 'live' section (files left out by the watcher, frames that waited)."""
-    import json
-
-    from ..fileio import atomic_path
-
-    doc = report.to_dict()
-    doc["live"] = live
-    with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(doc, indent=1), encoding="utf-8")
-
-
 def _register_next(lcfg: LiveConfig, state: LiveState, item: Tuple[Frame, float, Optional[Future]], backlog: bool,
                    clock: Callable[[], float], on_update: Optional[Callable[[LiveStatus], None]]) -> None:
     """Register the next photo in arrival order once read (a photo that cannot be read is skipped);
@@ -546,6 +483,6 @@ def run_live(lcfg: LiveConfig, monitor: Optional[Monitor] = None,
             "waited": [{"file": n, "photos": w} for n, w in state.waited.items()]}
     log.info("live run ends after %d photos (%d placed live, %d refinements): final mosaic by the batch stages",
              len(received), len(state.ground), state.refinements)
-    result = finish(cfg, received, Monitor(mon.progress), live)
+    result = build_orthomosaic(cfg, Monitor(mon.progress), paths=received, report_extra={"live": live})
     return LiveResult(result, str(lcfg.preview_path), [Path(p).name for p in received], state.ignored,
                       state.waited, state.refinements, state.latencies)

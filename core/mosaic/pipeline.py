@@ -6,7 +6,7 @@ import logging
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -75,9 +75,11 @@ def _match_group(job) -> List[Optional[PairMatch]]:
     return [match_pair(i, j, fi, fj, c, index, centre) for j, fj, c in zip(js, fjs, cfgs)]
 
 
-def read_survey(cfg: MosaicConfig) -> Tuple[Survey, Optional[List[FrameGcp]], Camera]:
-    """The survey (GPS dropped when not used, GCP observations read) and its camera."""
-    survey = load_survey(cfg.images, cfg.max_tilt_deg, cfg.height_m, cfg.output_crs())
+def read_survey(cfg: MosaicConfig, paths: Optional[Sequence[str]] = None
+                ) -> Tuple[Survey, Optional[List[FrameGcp]], Camera]:
+    """The survey of the folder's photos, or of `paths` only (GPS dropped when not used, GCP
+    observations read), and its camera."""
+    survey = load_survey(cfg.images, cfg.max_tilt_deg, cfg.height_m, cfg.output_crs(), paths=paths)
     if not cfg.use_gps:
         survey = Survey([replace(f, xy=None) for f in survey.frames], None, np.zeros(2))
     gcps = None
@@ -220,14 +222,17 @@ def write_layers(cfg: MosaicConfig, frames: List[Frame], sol: Solution, pairs: L
     return fp, sm, dm, csv_path
 
 
-def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> MosaicResult:
-    """Run the whole pipeline and write the mosaic, report and companion layers."""
+def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None, paths: Optional[Sequence[str]] = None,
+                      report_extra: Optional[dict] = None) -> MosaicResult:
+    """Run the whole pipeline and write the mosaic, report and companion layers: over the folder's
+    photos, or over `paths` only (the live mosaic's photos received); `report_extra` adds sections
+    to the report."""
     mon = as_monitor(monitor)
     for message in cfg.ignored_options():
         log.warning(message)
     timings: Dict[str, float] = {}
     t = time.perf_counter()
-    survey, gcps, cam = read_survey(cfg)
+    survey, gcps, cam = read_survey(cfg, paths)
     frames = survey.frames
     timings["frames"] = time.perf_counter() - t
     mon.step(0.02)
@@ -272,7 +277,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None) -> M
     report = run_report(cfg, survey, cam, pairs, done.ground, sol.segments, reasons, done.placed, done.grid,
                         done.gains, timings, gcp_residuals(gcps or [], sol.transforms, sol.surfaces, cam, frames),
                         sol.calibration.to_dict() if sol.calibration is not None else None)
-    report.write(report_path)
+    report.write(report_path, report_extra)
     mon.step(1.0)
     n_placed = len(done.placed)
     log.info("placed %d of %d frames; GSD %.3f m; output %s", n_placed, len(frames), done.grid.gsd, Path(cfg.output))

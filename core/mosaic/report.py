@@ -143,9 +143,10 @@ class MosaicReport:
             raise FileFormatError(f"{path}: cannot read the orthomosaic report ({exc})") from None
         return cls.from_dict(doc, str(path))
 
-    def write(self, path: str | Path) -> None:
+    def write(self, path: str | Path, extra: Optional[dict] = None) -> None:
+        """The report as JSON, with `extra` top-level sections beside it (e.g. the live run's)."""
         with atomic_path(Path(path)) as tmp:
-            tmp.write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+            tmp.write_text(json.dumps({**self.to_dict(), **(extra or {})}, indent=1), encoding="utf-8")
 
     @property
     def placed(self) -> List[FrameRecord]:
