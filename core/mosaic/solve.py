@@ -248,11 +248,7 @@ def anchor(chain, priors, frames, cam: Camera) -> Optional[np.ndarray]:
     f = frames[k]
     if f.height is None or f.meta.yaw is None:
         return None
-    h = math.radians(f.meta.yaw)
-    s = f.height / cam.fx
-    R = np.array([[s * math.cos(h), s * math.sin(h), 0], [-s * math.sin(h), s * math.cos(h), 0], [0, 0, 1.0]])
-    Wk = R @ placement.flip(cam.cx, cam.cy) @ np.linalg.inv(chain[k]) @ chain[k]
-    A = Wk @ np.linalg.inv(chain[k])
+    A = _scaled_to_yaw(chain, k, f.height / cam.fx, f.meta.yaw, cam)
     c = transforms.apply(A @ chain[k], np.array([priors[0].uv]))[0]
     A[:2, 2] += np.asarray(priors[0].xy) - c
     return A
@@ -267,9 +263,15 @@ def metric_anchor(chain, frames, cam: Camera) -> np.ndarray:
     if not known:
         return np.eye(3)
     s = float(np.median([frames[k].height for k in known])) / cam.fx
-    k = known[0]
-    h = math.radians(frames[k].meta.yaw or 0.0)
-    R = np.array([[s * math.cos(h), s * math.sin(h), 0], [-s * math.sin(h), s * math.cos(h), 0], [0, 0, 1.0]])
+    return _scaled_to_yaw(chain, known[0], s, frames[known[0]].meta.yaw or 0.0, cam)
+
+
+def _scaled_to_yaw(chain, k: int, scale: float, yaw_deg: float, cam: Camera) -> np.ndarray:
+    """Similarity taking the chain to ground metres (`scale` m per pixel) with frame k's image top
+    heading `yaw_deg`, about the origin."""
+    h = math.radians(yaw_deg)
+    c, sn = scale * math.cos(h), scale * math.sin(h)
+    R = np.array([[c, sn, 0], [-sn, c, 0], [0, 0, 1.0]])
     return R @ placement.flip(cam.cx, cam.cy) @ np.linalg.inv(chain[k])
 
 
