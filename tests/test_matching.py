@@ -98,3 +98,28 @@ def test_neighbours_bound_the_sequence_window_and_the_other_lines():
         counts[n] = len(pairs)
     assert counts[1] < counts[3] < counts[7], counts
     assert all(abs(i - j) <= 1 for i, j in candidate_pairs(20, [True] * 20, 1, None, None))
+
+
+def test_a_loosely_verified_pair_is_held_to_the_strict_threshold():
+    """While the lens is unknown pairs are verified within 2 x RANSAC_PX; if it stays unknown each pair keeps
+    only the inliers within RANSAC_PX of its similarity, refitted (and is dropped below the minimum)."""
+    from uavmosaic.core.mosaic.config import MosaicConfig
+    from uavmosaic.core.mosaic.matching import PairMatch, tightened
+
+    rng = np.random.default_rng(3)
+    src = rng.uniform(0, 500, (60, 2))
+    true = np.array([[0.99, -0.05, 30.0], [0.05, 0.99, -12.0], [0, 0, 1]])
+    dst = transforms.apply(true, src)
+    angle = rng.uniform(0, 2 * np.pi, 20)
+    dst[:20] += rng.uniform(3.5, 5.5, (20, 1)) * np.c_[np.cos(angle), np.sin(angle)]  # an unmodelled lens' edges
+    loose = transforms.similarity_lsq(src, dst)  # what a fit to all of them gives: 1 px off on the good ones
+    p = PairMatch(0, 1, loose, src, dst, 60, 60, 3.0, 0, 0, 2.0, dst, dst * 0, 6.0)
+    strict = tightened(p, 3.0, 15)
+    off = np.hypot(*(transforms.apply(loose, src) - dst).T)
+    assert strict.inliers == int((off <= 3.0).sum()) and 35 <= strict.inliers < 60 and strict.threshold_px == 3.0
+    good = np.hypot(*(transforms.apply(strict.transform, src[20:]) - dst[20:]).T)
+    assert good.max() < 0.5 * np.hypot(*(transforms.apply(loose, src[20:]) - dst[20:]).T).max()
+    assert tightened(p, 0.01, 15) is None
+    assert MosaicConfig(images="i", output="o.tif").match_config().ransac_px == 6.0
+    assert MosaicConfig(images="i", output="o.tif", camera_file="c.json").match_config().ransac_px == 3.0
+    assert MosaicConfig(images="i", output="o.tif", self_calibration=False).match_config().ransac_px == 3.0

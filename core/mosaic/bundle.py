@@ -492,7 +492,10 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
         lens = replace(lens, start=calibration.camera, free=tuple(n for n in calibration.model if n != "f")) \
             if calibration.camera else None
         if calibration.camera is not None:
-            pb = pb.centred_priors()
+            # the recorded heights were there to fix the focal length: once it is solved they are left
+            # out, as with a camera file. Kept, their datum (take-off) and noise fight the solved f and
+            # pull the tilts, so frames follow their own GPS: 2.48 m absolute at 1000 m, 1.84 m at 5 m sigma
+            pb = pb.centred_priors().without_heights()
             if not terrain_cell:
                 state = _solve_poses(pb, state.q, iterations)
     if terrain_cell and calibration is not None and calibration.camera is None:

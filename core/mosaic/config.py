@@ -13,8 +13,12 @@ from .blend import BLENDS
 from .cluster import parse_scheduler
 from .frames import MAX_TILT
 from .gains import GAINS
+from .matching import MatchConfig
 from .seams import SEAM_METHODS
 from .transforms import MODELS
+
+
+UNKNOWN_LENS_RANSAC = 2.0  # pairs are verified within this many times RANSAC_PX while the lens is unknown
 
 
 def _check(ok: bool, name: str, value: object, want: str) -> None:
@@ -104,6 +108,22 @@ class MosaicConfig:
         _check(self.workers >= 1, "workers", self.workers, "at least 1")
         parse_scheduler(self.scheduler)
         self.output_crs()
+
+    @property
+    def solves_lens(self) -> bool:
+        """Whether the pose adjustment solves the camera (no camera file, self-calibration in effect)."""
+        return (self.self_calibration and self.camera_file is None and self.estimate_tilt and self.global_refinement
+                and self.model == "similarity")
+
+    def match_config(self) -> MatchConfig:
+        """Pair matching settings. While the lens is unknown, pairs are verified within twice RANSAC_PX
+        (held to RANSAC_PX again if self-calibration falls back):
+        the similarity fit of raw pixels leaves the unmodelled distortion at the frame edges, where the
+        overlap of side lines lies (k1 = -0.12 lost 35 of 94 cross-line pairs at 3 px), and the bundle
+        adjustment's lens then accounts for it (OpenSfM verifies within 0.6 % of the image width)."""
+        loose = UNKNOWN_LENS_RANSAC if self.solves_lens else 1.0
+        return MatchConfig(self.model, self.neighbours, self.ratio, self.ransac_px * loose, self.disparity_px,
+                           method=self.method)
 
     def output_crs(self) -> Optional[CRS]:
         """The user's output CRS (None: from the photos' GPS); InputError unless projected."""

@@ -34,7 +34,7 @@ from .composite import frame_outline
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, frame_reason, off_nadir_deg, read_frame_meta
-from .matching import MatchConfig, PairMatch, build_index, match_pair
+from .matching import PairMatch, build_index, match_pair
 from .pipeline import TILTED_DEG, MosaicResult, build_orthomosaic
 from .preview import Preview, reduce_photo, reduced_path, remove_reduced, tiles_folder
 from .solve import anchor, place_frames
@@ -194,7 +194,7 @@ def _match_new(cfg: MosaicConfig, state: LiveState, k: int) -> int:
     fk, cam = state.feats[k], state.camera
     if not len(fk.points):
         return 0
-    mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
+    mcfg = cfg.match_config()
     tilted_cfg = replace(mcfg, verify_model="projective") if cfg.model == "similarity" else mcfg
 
     def tilted(i: int) -> bool:

@@ -2,7 +2,7 @@
 Lowe's ratio test, RANSAC model fit, depth-disparity filter and pairwise confidence."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import List, Optional, Sequence, Set, Tuple
 
 import cv2
@@ -47,6 +47,7 @@ class PairMatch:
     residual_px: float
     disparity_at: np.ndarray
     disparity: np.ndarray
+    threshold_px: float = 0.0  # the RANSAC threshold it was verified within (full-resolution pixels)
 
 
 def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
@@ -134,4 +135,17 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, ind
     n_in = int(inl.sum())
     resid = float(np.sqrt(np.mean(np.sum((transforms.apply(h, src[inl]) - dst[inl]) ** 2, axis=1))))
     return PairMatch(i, j, h, src[inl], dst[inl], len(good), n_in, conf, removed, off_plane, resid,
-                     dst[first], vectors[first])
+                     dst[first], vectors[first], thresh)
+
+
+def tightened(p: PairMatch, threshold_px: float, min_inliers: int) -> Optional[PairMatch]:
+    """The pair with only its inliers within `threshold_px` of its similarity (refitted to them), or
+    None when fewer than `min_inliers` remain: a pair verified loosely while the lens was unknown,
+    held to the strict threshold once it stays unknown."""
+    keep = np.hypot(*(transforms.apply(p.transform, p.src) - p.dst).T) <= threshold_px
+    if keep.sum() < min_inliers:
+        return None
+    h = transforms.similarity_lsq(p.src[keep], p.dst[keep])
+    resid = float(np.sqrt(np.mean(np.sum((transforms.apply(h, p.src[keep]) - p.dst[keep]) ** 2, axis=1))))
+    return replace(p, transform=h, src=p.src[keep], dst=p.dst[keep], inliers=int(keep.sum()), residual_px=resid,
+                   threshold_px=threshold_px)

@@ -20,7 +20,7 @@ from .cluster import ThreadMapper, open_mapper, parse_scheduler
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
-from .matching import MatchConfig, PairMatch, build_index, candidate_pairs, match_pair
+from .matching import PairMatch, build_index, candidate_pairs, match_pair
 from .report import run_report
 from .tiles import composite_tiled
 from .solve import FrameGcp, Solution, gcp_observations, gcp_residuals, place_frames
@@ -155,7 +155,7 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     worker, never through here)."""
     mapper = mapper or ThreadMapper(cfg.workers)
     pairs_idx = pairs_to_match(cfg, frames, usable, cam)
-    mcfg = MatchConfig(cfg.model, cfg.neighbours, cfg.ratio, cfg.ransac_px, cfg.disparity_px, method=cfg.method)
+    mcfg = cfg.match_config()
     # a pair of tilted frames is related by a homography, not a similarity: verify it so, or the
     # perspective at its edges (~15 px at 15 deg) leaves only a narrow band of inliers
     tilted = [(off_nadir_deg(f.meta) or 0.0) > TILTED_DEG for f in frames]

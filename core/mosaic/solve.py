@@ -19,7 +19,7 @@ from . import transforms
 from .config import MosaicConfig
 from .intrinsics import BASE, NO_SCALE, LensModel
 from .frames import Survey
-from .matching import PairMatch
+from .matching import PairMatch, tightened
 
 log = logging.getLogger(__name__)
 
@@ -127,8 +127,7 @@ def _lens(cfg: MosaicConfig, cam: Camera, frames) -> _Lens:
     """Pairs are in undistorted pixels of the distortion-free camera; without a camera file the
     pose adjustment solves the lens too (f only where recorded heights fix the scale)."""
     data = cam.without_distortion()
-    if not (cfg.self_calibration and cfg.camera_file is None and cfg.estimate_tilt and cfg.global_refinement
-            and cfg.model == "similarity"):
+    if not cfg.solves_lens:
         return _Lens(data, None)
     heights = any(f.height for f in frames if f.xy is not None)
     return _Lens(data, LensModel(data, BASE if heights else NO_SCALE))
@@ -155,12 +154,23 @@ def control_heights(gcps: Optional[List[FrameGcp]], members: Sequence[int]) -> O
     return np.array(list(points.values()), float).reshape(-1, 3) if points else None
 
 
+def _strict_pairs(cfg: MosaicConfig, pairs: Sequence[PairMatch]) -> List[PairMatch]:
+    """The pairs, verified within UNKNOWN_LENS_RANSAC x RANSAC_PX while the lens was unknown, held to
+    RANSAC_PX about their similarity: with the EXIF lens the bundle cannot use the distorted edge matches
+    (Brighton Beach, which falls back: 0.39 m RMSE with them, 0.29 m held, 0.25 m verified at RANSAC_PX)."""
+    mc = cfg.match_config()
+    strict = (tightened(p, p.threshold_px * cfg.ransac_px / mc.ransac_px, mc.min_inliers) for p in pairs)
+    return [p for p in strict if p is not None]
+
+
 def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens: _Lens, gauge: Optional[int],
                     relief: bool, surface: Dict[int, placement.SurfaceProjection],
                     ground: Optional[np.ndarray] = None) -> Dict[int, np.ndarray]:
     """Global refinement of one anchored segment, then the pose (and terrain, and lens) bundle
     adjustment; the first segment's self-calibration serves the others."""
     cam = lens.data
+    if cfg.solves_lens and lens.calibration is not None and lens.calibration.camera is None:
+        sub_pairs, relief = _strict_pairs(cfg, sub_pairs), False  # the lens stays unknown: see below
     sol = placement.refine(sub_pairs, priors, initial, cam.cx, cam.cy, gauge=gauge)
     if not cfg.estimate_tilt:
         return sol.transforms
@@ -176,6 +186,8 @@ def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens:
         lens.calibration, lens.model = calibration, None
         if calibration.camera is not None:
             lens.data = calibration.camera
+        else:  # solved again from the pairs held to RANSAC_PX: the loose inliers carry the lens it lacks
+            return _refine_segment(cfg, frames, sub_pairs, priors, initial, lens, gauge, False, surface, ground)
     if sol.heights is not None:
         K = lens.data
         surface.update({k: placement.SurfaceProjection(q, sol.heights, K.fx, K.fy, K.cx, K.cy)
