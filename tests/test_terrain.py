@@ -116,7 +116,7 @@ def test_terrain_removes_relief_displacement_on_rolling_ground(rolling, tmp_path
 def test_exif_only_photos_self_calibrate_the_lens_and_get_terrain(rolling, tmp_path):
     """Issue 13: without a camera file the pose adjustment solves f, cx, cy, k1, k2 (and k3, p1, p2
     when the BIC supports them) from the EXIF start; the solved camera is written, the terrain is
-    modelled, and the written raster is within a GSD (1.03 GSD measured; the true camera file: 0.64)."""
+    modelled, and the written raster is within a GSD (0.64 GSD measured; the true camera file: 0.55)."""
     out = tmp_path / "camera.json"
     res = build_orthomosaic(MosaicConfig(images=rolling.images_dir, output=str(tmp_path / "exif.tif"), workers=1,
                                          camera_out=str(out)))
@@ -128,7 +128,8 @@ def test_exif_only_photos_self_calibrate_the_lens_and_get_terrain(rolling, tmp_p
     # heights are above the take-off point, and the mean ground under the block is a metre off it
     assert abs(solved.fx / true.fx - 1) < 0.03 and abs(solved.k1 - true.k1) < 0.01, solved
     acc = raster_accuracy(res.output, rolling.orthophoto)
-    assert acc.relative_rmse_gsd < 1.2 and acc.absolute_rmse_m < 3.2, acc
+    print("rolling ground, self-calibrated:", acc.line())
+    assert acc.relative_rmse_gsd < 1.0 and acc.absolute_rmse_m < 3.2, acc
 
 
 def test_self_calibration_off_keeps_exif_intrinsics_and_a_planar_mosaic(rolling, tmp_path):

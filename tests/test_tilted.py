@@ -80,13 +80,13 @@ def _marked_gcps(flight, path, n_control=5, n_check=2):
     return path, check
 
 
-@pytest.mark.parametrize("camera,limit_gsd", [(True, 2.9), (False, 2.9)])
+@pytest.mark.parametrize("camera,limit_gsd", [(True, 2.2), (False, 2.2)])
 def test_tilted_gcp_only_flight_checkpoints(tilted, tmp_path, camera, limit_gsd):
     """Issue 13 target: no GPS, 5 GCPs clicked with 1 px noise, 2 checkpoints held out: checkpoint RMSE
     <= 2 GSD, per observation (each carries its own click noise: 1.4 GSD with the true poses).
-    Measured with the default 3 px RANSAC threshold, tilted pairs verified by a homography: 1.91 GSD with
-    the camera file, 2.08 self-calibrated on the PyPI stack (OpenCV 5), 2.63 and 2.53 on Debian's OpenCV
-    4.6, whose RANSAC keeps other inliers; about 4 when tilted pairs were verified by a similarity."""
+    Measured with tilted pairs verified by a homography (USAC_ACCURATE): 1.86 GSD with the camera file,
+    2.04 self-calibrated on the PyPI stack (OpenCV 5); 1.98 and 2.05 on Debian's OpenCV 4.6 (plain RANSAC
+    gave 2.63 there); about 4 when tilted pairs were verified by a similarity."""
     gcps, check = _marked_gcps(tilted, tmp_path / "gcp_list.txt")
     res = build_orthomosaic(MosaicConfig(images=tilted.images_dir, output=str(tmp_path / "m.tif"), use_gps=False,
                                          gcp_file=str(gcps), camera_file=tilted.camera_json if camera else None,

@@ -24,7 +24,10 @@ def _affine(src, dst, thresh):
 
 
 def _projective(src, dst, thresh):
-    h, inl = cv2.findHomography(src, dst, cv2.RANSAC, thresh, maxIters=2000, confidence=0.995)
+    """Homography by USAC's accurate variant (GC-RANSAC local optimisation, OpenCV >= 4.5): plain RANSAC
+    kept different inliers on OpenCV 4.6 and 5, and the tilted GCP-only flight's checkpoints came out
+    2.63 and 2.06 GSD; with USAC_ACCURATE 1.98 and 1.88, at the same cost (0.3-0.6 ms for 600 matches)."""
+    h, inl = cv2.findHomography(src, dst, cv2.USAC_ACCURATE, thresh, maxIters=2000, confidence=0.995)
     return h, inl
 
 
