@@ -78,18 +78,37 @@ def _descriptors(f: Features, method: str) -> np.ndarray:
     return np.ascontiguousarray(f.descriptors if FEATURES.get(method).binary else np.float32(f.descriptors))
 
 
-def build_index(f: Features, method: str):
-    """A matcher trained once on a frame's descriptors and reused for all its pairs: FLANN k-d
-    trees for float descriptors (SIFT), brute-force Hamming for binary ones. The k-d trees are
-    randomised from OpenCV's per-thread RNG; seeding it here makes every run match the same."""
-    if FEATURES.get(method).binary:
-        m = cv2.BFMatcher(cv2.NORM_HAMMING)
-    else:
-        cv2.setRNGSeed(FLANN_SEED)
-        m = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 32})
-    m.add([_descriptors(f, method)])
-    m.train()
-    return m
+class DescriptorIndex:
+    """A frame's descriptors indexed once and queried for all its pairs: FLANN k-d trees for float
+    descriptors (SIFT), brute-force Hamming for binary ones. `knn2` answers with arrays (no DMatch
+    objects: 2000 of them per pair cost as much as a tenth of the search)."""
+
+    def __init__(self, descriptors: np.ndarray, binary: bool) -> None:
+        self.binary = binary
+        self.descriptors = descriptors  # FLANN may search them in place: kept alive with the index
+        if binary:
+            self.matcher = cv2.BFMatcher(cv2.NORM_HAMMING)
+            self.matcher.add([descriptors])
+            self.matcher.train()
+        else:  # the k-d trees are randomised from OpenCV's RNG; seeding it makes every run match the same
+            cv2.setRNGSeed(FLANN_SEED)
+            self.flann = cv2.flann_Index(descriptors, {"algorithm": 1, "trees": 4})
+
+    def knn2(self, query: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """(indices, distances), both (n, 2): each query's two nearest descriptors, nearest first."""
+        if self.binary:
+            idx, dist = np.zeros((len(query), 2), np.int64), np.full((len(query), 2), np.inf, np.float32)
+            for q, m in enumerate(self.matcher.knnMatch(query, k=2)):  # fewer than 2: never passes a ratio test
+                if len(m) == 2:
+                    idx[q], dist[q] = (m[0].trainIdx, m[1].trainIdx), (m[0].distance, m[1].distance)
+            return idx, dist
+        idx, d2 = self.flann.knnSearch(query, 2, params={"checks": 32})
+        return idx.astype(np.int64), np.sqrt(d2)  # FLANN gives squared L2 distances
+
+
+def build_index(f: Features, method: str) -> DescriptorIndex:
+    """The DescriptorIndex of a frame's features, reused for all its pairs."""
+    return DescriptorIndex(_descriptors(f, method), FEATURES.get(method).binary)
 
 
 def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, index=None,
@@ -102,12 +121,12 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, ind
     if len(fi.points) < cfg.min_inliers or len(fj.points) < cfg.min_inliers:
         return None
     index = index if index is not None else build_index(fi, cfg.method)
-    knn = index.knnMatch(_descriptors(fj, cfg.method), k=2)
-    good = [m[0] for m in knn if len(m) == 2 and m[0].distance < cfg.ratio * m[1].distance]
+    nearest, dist = index.knn2(_descriptors(fj, cfg.method))
+    good = np.flatnonzero(dist[:, 0] < cfg.ratio * dist[:, 1])
     if len(good) < cfg.min_inliers:
         return None
-    src = fj.points[[m.queryIdx for m in good]]
-    dst = fi.points[[m.trainIdx for m in good]]
+    src = fj.points[good]
+    dst = fi.points[nearest[good, 0]]
     scale = 1.0 / fi.scale
     thresh = cfg.ransac_px * scale
     model = cfg.verify_model or cfg.model
