@@ -8,6 +8,8 @@ reports progress and honours cancellation between results. dask is imported only
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import functools
 import importlib
 import logging
 import os
@@ -32,6 +34,13 @@ INSTALL_HINT = ("install dask.distributed: `sudo apt install python3-dask python
 # each worker process runs one task at a time: OpenCV's own thread pool would only oversubscribe
 # the cores the other workers use (measured: 7 % less worker CPU for feature extraction)
 WORKER_ENV = {"OPENCV_FOR_THREADS_NUM": "1"}
+# dask's nannies start workers with MALLOC_TRIM_THRESHOLD_=65536, which stops glibc adapting its
+# mmap threshold: every buffer above 128 kB (a SIFT pyramid level, a decoded photo) is then a fresh
+# mapping, faulted in page by page (measured: 41,000 page faults and +90 ms system time per 0.6 MP
+# feature extraction, 9x the default). Tasks set the thresholds glibc would adapt to (its caps).
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc mallopt() parameters
+MMAP_THRESHOLD_BYTES = 32 * 2 ** 20
+TRIM_THRESHOLD_BYTES = 2 * MMAP_THRESHOLD_BYTES
 _REMOTE = re.compile(r"^(tcp|tls)://[^\s:/]+:(\d+)$")
 
 
@@ -116,6 +125,26 @@ class ThreadMapper:
                     fut.cancel()
 
 
+@functools.lru_cache(maxsize=None)
+def tune_allocator() -> bool:
+    """Give glibc back its adaptive-cap malloc thresholds in a process started with
+    MALLOC_TRIM_THRESHOLD_ set (a dask worker), once per process; True when applied."""
+    if "MALLOC_TRIM_THRESHOLD_" not in os.environ or not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+    except OSError:
+        return False
+    return bool(libc.mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)) and \
+        bool(libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES))
+
+
+def _on_worker(fn: Callable, *args: Any) -> Any:
+    """fn(*args) as a cluster task: the worker's allocator tuned first (tune_allocator)."""
+    tune_allocator()
+    return fn(*args)
+
+
 def _in_order(pairs: Iterator[Tuple[int, Any]], n: int) -> List[Any]:
     """The values of (k, value) pairs arriving in any order, as a list indexed by k."""
     out: List[Any] = [None] * n
@@ -157,8 +186,8 @@ class DaskMapper:
         """(futures, light copies) of [fn(x) for x in items]: the results stay on the workers (later
         tasks given their futures fetch them worker to worker); only light(result) comes here. A
         result lost with its worker is recomputed by dask from its task while its future is held."""
-        futures = self.client.map(fn, list(items), retries=RETRIES, pure=False)
-        lights = self.client.map(light, futures, retries=RETRIES, pure=False)
+        futures = self.client.map(functools.partial(_on_worker, fn), list(items), retries=RETRIES, pure=False)
+        lights = self.client.map(functools.partial(_on_worker, light), futures, retries=RETRIES, pure=False)
         try:
             return futures, _in_order(self._collect(lights, monitor), len(items))
         except BaseException:
@@ -168,7 +197,8 @@ class DaskMapper:
     def as_done(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> Iterator[Tuple[int, Any]]:
         """(k, fn(items[k])) as each task completes (each retried RETRIES times); cancellation or an
         error cancels every task still queued or running."""
-        return self._collect([self.client.submit(fn, item, retries=RETRIES, pure=False) for item in items], monitor)
+        task = functools.partial(_on_worker, fn)
+        return self._collect([self.client.submit(task, item, retries=RETRIES, pure=False) for item in items], monitor)
 
     def _collect(self, futures: List[Any], monitor: Optional[Monitor]) -> Iterator[Tuple[int, Any]]:
         from distributed import as_completed
@@ -245,11 +275,25 @@ def _spawn_executable(python: str) -> Iterator[None]:
 
 
 @contextlib.contextmanager
+def _environ_kept() -> Iterator[None]:
+    """This process's environment as it was, on exit: dask's nannies write their workers' variables
+    (MALLOC_TRIM_THRESHOLD_, OMP_NUM_THREADS...) into it, and QGIS would hand them to every program
+    it starts afterwards."""
+    before = dict(os.environ)
+    try:
+        yield
+    finally:
+        for key in [k for k in os.environ if k not in before]:
+            del os.environ[key]
+        os.environ.update({k: v for k, v in before.items() if os.environ.get(k) != v})
+
+
+@contextlib.contextmanager
 def _local_client(n: int) -> Iterator[Any]:
     distributed = _import_distributed()
     _, folder = package_root()
     path = os.pathsep.join([str(folder)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
-    with _spawn_executable(worker_python()), \
+    with _environ_kept(), _spawn_executable(worker_python()), \
             distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                      env={"PYTHONPATH": path, **WORKER_ENV}, silence_logs=logging.ERROR) as cluster, \
             distributed.Client(cluster) as client:
