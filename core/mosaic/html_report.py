@@ -10,6 +10,7 @@ from typing import List, Optional, Tuple
 import numpy as np
 
 from ..io import html as H
+from ..errors import FileFormatError
 from .report import FrameRecord, MosaicReport
 
 SETTINGS = ("method", "model", "neighbours", "ratio", "ransac_px", "megapixels", "use_gps", "global_refinement",
@@ -77,19 +78,33 @@ def overlap_counts(report: MosaicReport, shape: Tuple[int, int]) -> np.ndarray:
     return counts
 
 
+def overlap_colours(top: int) -> np.ndarray:
+    """BGR colours (top x 3, uint8) of the counts 1..top, spread over viridis."""
+    import cv2
+
+    levels = np.round(np.linspace(0, 255, max(top, 1))).astype(np.uint8) if top > 1 else np.zeros(1, np.uint8)
+    return cv2.applyColorMap(levels.reshape(-1, 1), cv2.COLORMAP_VIRIDIS).reshape(-1, 3)
+
+
 def _overlap_figure(counts: np.ndarray, valid: np.ndarray) -> str:
-    from matplotlib.colors import BoundaryNorm
-    import matplotlib as mpl
+    """The overlap count map as a PNG drawn straight from the counts (one viridis colour per count,
+    transparent where nothing is covered) with its key as a row of swatches: a tenth of the cost of
+    a matplotlib figure, the largest of the report."""
+    import cv2
 
     top = max(int(counts.max()), 1)
-    shown = np.ma.masked_where(~valid | (counts == 0), counts)
-    fig = H.new_figure(7.0, 5.0)
-    ax = fig.add_subplot()
-    im = ax.imshow(shown, cmap=mpl.colormaps["viridis"].resampled(top), norm=BoundaryNorm(np.arange(0.5, top + 1.5), top), interpolation="nearest")
-    fig.colorbar(im, ax=ax, ticks=range(1, top + 1), label="photos covering the point")
-    ax.set_title("Overlap count")
-    ax.set_axis_off()
-    return H.figure_img(fig, "overlap count map")
+    colours = overlap_colours(top)
+    shown = valid & (counts > 0)
+    bgra = np.zeros((*counts.shape, 4), np.uint8)
+    bgra[shown, :3] = colours[np.clip(counts[shown], 1, top) - 1]
+    bgra[shown, 3] = 255
+    ok, png = cv2.imencode(".png", bgra)
+    if not ok:
+        raise FileFormatError("could not encode the overlap map as PNG")
+    swatches = "".join(f'<td style="background:#{c[2]:02x}{c[1]:02x}{c[0]:02x};color:{"#000" if n > top / 2 else "#fff"}">'
+                       f"{n}</td>" for n, c in enumerate(colours, start=1))
+    return (H.png_img(png.tobytes(), "overlap count map") +
+            f"<table><tbody><tr><th>photos covering the point</th>{swatches}</tr></tbody></table>")
 
 
 def _offsets_figure(offsets: List[Offset]) -> Tuple[str, float]:
