@@ -79,14 +79,14 @@ def extract(path: str, camera: Camera, method: str = "sift", megapixels: float =
         raise FileFormatError(f"{path}: cannot be decoded as an image")
     s = working_scale(img.shape[1], img.shape[0], megapixels)
     small = cv2.resize(img, None, fx=s, fy=s, interpolation=cv2.INTER_AREA) if s < 1 else img
-    sharpness = float(cv2.Laplacian(small, cv2.CV_32F).var())
+    sharpness = float(cv2.meanStdDev(cv2.Laplacian(small, cv2.CV_32F))[1][0, 0] ** 2)  # its variance, in one pass
     thumb = cv2.GaussianBlur(cv2.resize(img, None, fx=THUMB, fy=THUMB, interpolation=cv2.INTER_AREA), (0, 0), 1.5)
     det = detector(method, 3 * max_keypoints)
     kps, desc = det.detectAndCompute(small, None)
     if desc is None or not kps:
         return Features(np.zeros((0, 2)), np.zeros((0, 32), np.uint8), thumb, s, sharpness)
-    pts = np.array([k.pt for k in kps], np.float64)
-    keep = spread(pts, np.array([k.response for k in kps]), small.shape, max_keypoints)
+    pts = cv2.KeyPoint_convert(kps).astype(np.float64)
+    keep = spread(pts, np.fromiter((k.response for k in kps), np.float64, len(kps)), small.shape, max_keypoints)
     pts, desc = pts[keep], desc[keep]
     if desc.dtype == np.float32:  # SIFT values are whole numbers in 0..255: a lossless quarter of the memory
         desc = np.clip(desc, 0, 255).astype(np.uint8)
