@@ -136,6 +136,39 @@ def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
     assert all(np.allclose(p.transform, q.transform, atol=1e-9) for p, q in zip(pairs, ref_pairs))
 
 
+def _extraction_page_faults(path: str) -> int:
+    """Minor page faults of this process over three SIFT feature extractions of the photo at `path`."""
+    import resource
+
+    from uavmosaic.core.camera.model import Camera
+    from uavmosaic.core.mosaic.features import extract
+
+    img = cv2.imread(path)
+    cam = Camera(img.shape[1], img.shape[0], 500.0, 500.0, img.shape[1] / 2, img.shape[0] / 2)
+    extract(path, cam)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(3):
+        extract(path, cam)
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+
+
+def test_cluster_tasks_reuse_big_buffers_and_leave_the_environment_as_it_was(flight):
+    """dask starts its workers with MALLOC_TRIM_THRESHOLD_ set, which makes glibc map every big buffer
+    afresh, faulted in page by page; the mapper's tasks get them reused (as in this process), and the
+    variables the nannies write into this process's environment are gone once the cluster is closed."""
+    from uavmosaic.core.mosaic.cluster import Scheduler, open_mapper
+
+    photo = str(sorted(Path(flight.images_dir).glob("*.jpg"))[0])
+    before = dict(os.environ)
+    with open_mapper(Scheduler("local", 1)) as mapper:
+        raw = mapper.client.submit(_extraction_page_faults, photo, pure=False).result()  # not a mapper task
+        tuned = mapper.map(_extraction_page_faults, [photo])[0]
+    assert dict(os.environ) == before
+    here = _extraction_page_faults(photo)
+    assert tuned < raw / 3
+    assert tuned < 2 * here + 1000
+
+
 def test_local_cluster_gives_the_in_process_mosaic(flight, in_process, tmp_path):
     from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 
