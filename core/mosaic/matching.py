@@ -80,8 +80,9 @@ def _descriptors(f: Features, method: str) -> np.ndarray:
 
 class DescriptorIndex:
     """A frame's descriptors indexed once and queried for all its pairs: FLANN k-d trees for float
-    descriptors (SIFT), brute-force Hamming for binary ones. `knn2` answers with arrays (no DMatch
-    objects: 2000 of them per pair cost as much as a tenth of the search)."""
+    descriptors (SIFT), brute-force Hamming for binary ones. `knn2` answers with arrays: the same
+    neighbours as FlannBasedMatcher.knnMatch without its 4,000 DMatch objects per pair (21 against
+    23.5 ms per pair in one loaded run; the k-d tree search itself is the rest)."""
 
     def __init__(self, descriptors: np.ndarray, binary: bool) -> None:
         self.binary = binary
