@@ -186,8 +186,8 @@ class DaskMapper:
         """(futures, light copies) of [fn(x) for x in items]: the results stay on the workers (later
         tasks given their futures fetch them worker to worker); only light(result) comes here. A
         result lost with its worker is recomputed by dask from its task while its future is held."""
-        futures = self.client.map(functools.partial(_on_worker, fn), list(items), retries=RETRIES, pure=False)
-        lights = self.client.map(functools.partial(_on_worker, light), futures, retries=RETRIES, pure=False)
+        futures = self._tasks(fn, list(items))
+        lights = self._tasks(light, futures)
         try:
             return futures, _in_order(self._collect(lights, monitor), len(items))
         except BaseException:
@@ -197,8 +197,15 @@ class DaskMapper:
     def as_done(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> Iterator[Tuple[int, Any]]:
         """(k, fn(items[k])) as each task completes (each retried RETRIES times); cancellation or an
         error cancels every task still queued or running."""
-        task = functools.partial(_on_worker, fn)
-        return self._collect([self.client.submit(task, item, retries=RETRIES, pure=False) for item in items], monitor)
+        return self._collect(self._tasks(fn, list(items)), monitor)
+
+    def _tasks(self, fn: Callable, items: List[Any]) -> List[Any]:
+        """One future of fn(x) per item, each retried RETRIES times, run through _on_worker and named
+        after fn (as the dashboard shows them)."""
+        if not items:
+            return []
+        name = getattr(fn, "__name__", "task").strip("_") or "task"
+        return self.client.map(functools.partial(_on_worker, fn), items, key=name, retries=RETRIES, pure=False)
 
     def _collect(self, futures: List[Any], monitor: Optional[Monitor]) -> Iterator[Tuple[int, Any]]:
         from distributed import as_completed
