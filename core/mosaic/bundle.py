@@ -16,14 +16,13 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy import sparse
-from scipy.sparse.linalg import spsolve
-from threadpoolctl import threadpool_limits
 
 from ..camera.model import Camera
 from . import terrain
 from .intrinsics import EXTENDED, LensModel, rays
 from .matching import PairMatch
-from .placement import Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotations
+from .placement import (Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotations,
+                        sparse_solve)
 from . import transforms
 
 log = logging.getLogger(__name__)
@@ -80,14 +79,6 @@ def _fd_jacobian(residual, q: np.ndarray, r0: np.ndarray, eps: np.ndarray, frame
             cols.append(frame_cols * k + p_)
             vals.append(d[:, comp])
     return rows, cols, vals
-
-
-def _spsolve(N, b):
-    """Sparse solve on one BLAS thread: SuperLU's small dense kernels gain nothing from threads, and on
-    a busy machine (load 16 on 2 cores) Debian's OpenBLAS threads made each solve 0.2 -> 9 s; at load 5
-    one thread and two take the same time."""
-    with threadpool_limits(1, "blas"):
-        return spsolve(N, b)
 
 
 def _irls_weights(r: np.ndarray, robust_scale: float) -> np.ndarray:
@@ -385,7 +376,7 @@ def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn
         A, r = _pose_system(pb, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
         N = (A.T @ A).tocsc()
         N = N + sparse.diags(N.diagonal() * 1e-6 + 1e-12)
-        step = _spsolve(N, -(A.T @ r))
+        step = sparse_solve(N, -(A.T @ r))
         dq = step[:k * nf].reshape(nf, k)
         q = q + dq
         zn = zn + step[k * nf:n_geo]
@@ -406,7 +397,7 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     n = state.normal.shape[0]
     E = np.zeros((n, n_theta))
     E[n - n_theta + np.arange(n_theta), np.arange(n_theta)] = 1.0
-    cov = _spsolve(state.normal, sparse.csc_matrix(E))
+    cov = sparse_solve(state.normal, sparse.csc_matrix(E))
     cov = cov.toarray() if sparse.issparse(cov) else np.asarray(cov).reshape(n, n_theta)
     return np.sqrt(np.abs(np.diag(cov[n - n_theta:])))
 

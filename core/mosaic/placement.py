@@ -15,6 +15,8 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import spsolve
+from threadpoolctl import threadpool_limits
 
 from . import terrain
 from . import transforms
@@ -115,6 +117,14 @@ def _log_scale_grad(q: np.ndarray):
     return np.sqrt(s2), g
 
 
+def sparse_solve(N, b):
+    """Sparse solve on one BLAS thread: SuperLU's small dense kernels gain nothing from threads, and on
+    a busy machine (load 16 on 2 cores) Debian's OpenBLAS threads made each solve 0.2 -> 9 s; at load 5
+    one thread and two take the same time."""
+    with threadpool_limits(1, "blas"):
+        return spsolve(N, b)
+
+
 def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
            cx: float, cy: float, match_sigma_px: float = 1.0,
            points_per_pair: int = 30, gauge: Optional[int] = None, iterations: int = 20,
@@ -185,10 +195,8 @@ def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[in
             rhs.append((q[col[gauge]] - q_gauge) * 1e3)
         J = sparse.vstack(blocks).tocsr()
         r = np.concatenate(rhs)
-        N = (J.T @ J).toarray()
-        N[np.diag_indices_from(N)] *= 1.0 + 1e-9
-        N[np.diag_indices_from(N)] += 1e-12
-        step = np.linalg.solve(N, -(J.T @ r))
+        N = (J.T @ J).tocsc()  # sparse: dense, 1,000 frames took 128 MB and O(n^3) per iteration
+        step = sparse_solve(N + sparse.diags(N.diagonal() * 1e-9 + 1e-12), -(J.T @ r))
         q = q + step.reshape(nf, k)
         if np.abs(step).max() < 1e-9 * max(1.0, np.abs(q).max()):
             break
