@@ -7,13 +7,15 @@ Cases (simulated with core.simulation over ../shared/data/swellendam with the SR
 
 What the tracker gets is what a user has, not the simulator's truth:
   - the reference is made from another source (core.simulation.reference.independent_reference: the truth
-    orthophoto 2x coarser, blurred, season/colour/contrast shift, shifted by 3.6 m);
+    orthophoto 2x coarser, blurred, season/colour/contrast shift, shifted by a georeferencing error drawn per
+    seed from N(0, 2 m) per axis, or --shift);
   - the XMP pitch/roll carry 1 degree of error (SimulationConfig.attitude_sigma_deg, the default);
   - the DEM that scales the odometry is the SRTM 2x coarser with an offset and noise (core.simulation.dem).
 Each case reports VO only, with fixes, and (where outlines exist) with fixes plus shapes, and the share of
-frames whose 95 % error ellipse holds the truth (calibrated: 90-98 %).
+frames whose 95 % error ellipse holds the truth (calibrated: 90-98 %), and the errors of the track and of the
+fixes in the map's frame (against the truth moved by the map's shift: what the tracker adds to the map's error).
 
-    python bench/track_flight.py --case all [--work /tmp/uavmosaic-bench]
+    python bench/track_flight.py --case all [--work /tmp/uavmosaic-bench] [--seeds 12,13,14] [--shift 3,-2]
 """
 from __future__ import annotations
 
@@ -78,33 +80,77 @@ def write_plan(flight: Path, waypoints) -> Path:
     return path
 
 
-def honest_inputs(flight: Path, source: Path, shift_m=(3.0, -2.0), coarsen: float = 2.0):
-    """The independent reference and the perturbed DEM of a case (written once, beside the flight)."""
+MAP_SIGMA_M = 2.0  # georeferencing error of the reference layer, one sigma per axis (TrackConfig.reference_sigma_m)
+
+
+def map_shift(seed: int, fixed=None) -> tuple:
+    """The reference layer's shift (east, north, m): `fixed`, else drawn for the seed from N(0, MAP_SIGMA_M) per
+    axis (a 1-2 m national or satellite orthophoto is off by 1-5 m, CE90 about 4 m)."""
+    if fixed is not None:
+        return tuple(float(v) for v in fixed)
+    return tuple(float(v) for v in np.random.default_rng([seed, 18]).normal(0.0, MAP_SIGMA_M, 2))
+
+
+def honest_inputs(flight: Path, source: Path, shift_m, coarsen: float = 2.0, seed: int = 0):
+    """The independent reference and the perturbed DEM of a case (written once per shift and seed, beside the
+    flight)."""
     from uavmosaic.core.simulation.dem import DemError, perturbed_dem
     from uavmosaic.core.simulation.reference import ReferenceLook, independent_reference
 
-    ref, dem = flight / "independent_reference.tif", flight / "perturbed_dem.tif"
+    ref = flight / f"independent_reference_{shift_m[0]:+.2f}_{shift_m[1]:+.2f}_{seed}.tif"
+    dem = flight / f"perturbed_dem_{seed}.tif"
     if not ref.is_file():
-        independent_reference(str(source), str(ref), ReferenceLook(coarsen=coarsen, shift_m=shift_m, seed=1))
+        independent_reference(str(source), str(ref), ReferenceLook(coarsen=coarsen, shift_m=shift_m, seed=1 + seed))
     if not dem.is_file():
-        perturbed_dem(str(DEM), str(dem), DemError(offset_m=5.0, noise_m=4.0, coarsen=2.0, seed=2))
+        perturbed_dem(str(DEM), str(dem), DemError(offset_m=5.0, noise_m=4.0, coarsen=2.0, seed=2 + seed))
     return str(ref), str(dem)
 
 
-def coverage(label: str, gpkg: str) -> None:
+def coverage(label: str, gpkg: str) -> dict:
     """Share of frames whose 95 % ellipse (filtered and smoothed covariance) holds the truth, and mean NEES."""
     import geopandas as gpd
 
     f = gpd.read_file(gpkg, layer="frames")
+    out = {}
     if "true_x" not in f.columns or f["true_x"].isna().all():
-        return
+        return out
     for kind, prefix in (("filtered", ""), ("smoothed", "smooth_")):
         e = np.stack([f[f"{prefix}x"] - f["true_x"], f[f"{prefix}y"] - f["true_y"]], axis=1)
         cov = np.stack([np.stack([f[f"{prefix}cov_xx"], f[f"{prefix}cov_xy"]], axis=1),
                         np.stack([f[f"{prefix}cov_xy"], f[f"{prefix}cov_yy"]], axis=1)], axis=1)
         nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(cov), e)
-        print(f"[{label}] {kind:9s} 95 % ellipse holds the truth in {100 * np.mean(nees <= 5.991):.0f} % of frames "
+        out[kind] = float(np.mean(nees <= 5.991))
+        print(f"[{label}] {kind:9s} 95 % ellipse holds the truth in {100 * out[kind]:.0f} % of frames "
               f"(mean NEES {nees.mean():.2f}, ideal 2)")
+    return out
+
+
+def own_error(label: str, gpkg: str, shift) -> dict:
+    """The track's and the fixes' errors against the truth moved by the reference's shift (the map's frame):
+    what the tracker adds to the map's own error. Fix errors are split into a smooth part (running mean over 15
+    frames: shared by neighbouring frames) and the white rest (per frame)."""
+    import geopandas as gpd
+
+    f = gpd.read_file(gpkg, layer="frames")
+    tx, ty = f["true_x"] + shift[0], f["true_y"] + shift[1]
+    out = {}
+    for kind, prefix in (("filtered", ""), ("smoothed", "smooth_")):
+        out[kind] = float(np.hypot(f[f"{prefix}x"] - tx, f[f"{prefix}y"] - ty).mean())
+    print(f"[{label}] in the map's frame (truth + shift): filtered {out['filtered']:.2f} m, smoothed "
+          f"{out['smoothed']:.2f} m")
+    for name, cols in (("resection fix", ("fix_x", "fix_y")), ("cast fix (eq. 11)", ("fix_cast_x", "fix_cast_y"))):
+        if cols[0] not in f.columns:
+            continue
+        e = np.stack([f[cols[0]] - tx, f[cols[1]] - ty], axis=1).astype(float)
+        e = e[np.isfinite(e).all(axis=1)]
+        if len(e) < 15:
+            continue
+        smooth = np.stack([np.convolve(c, np.ones(15) / 15, mode="same") for c in e.T], axis=1)[7:-7]
+        white = (e[7:-7] - smooth).std(axis=0)
+        print(f"[{label}] {name:17s} {len(e)} fixes, mean {np.hypot(*e.T).mean():.2f} m off (mean {e.mean(0)[0]:+.2f}, "
+              f"{e.mean(0)[1]:+.2f}; sigma {e.std(0)[0]:.2f}, {e.std(0)[1]:.2f}); smooth part sigma "
+              f"{smooth.std(0)[0]:.2f}, {smooth.std(0)[1]:.2f}, white part {white[0]:.2f}, {white[1]:.2f} m")
+    return out
 
 
 def per_km(label: str, result, gpkg: str) -> None:
@@ -166,7 +212,7 @@ def relief(flight: Path, label: str) -> None:
           f"{(xyz[:, 2] - ground).min():.0f}..{(xyz[:, 2] - ground).max():.0f} m, {len(xyz)} frames")
 
 
-def case_high(work: Path) -> None:
+def case_high(work: Path, fixed_shift=None) -> None:
     wps = ((-500.0, -2600.0), (-500.0, 2600.0), (500.0, 2600.0), (500.0, -2600.0))
     flight, truth = simulate(work, "high18", scene_raster=str(TILE), dem_raster=str(DEM), width=480, height=360,
                              hfov_deg=40.0, altitude=1000.0, waypoints=wps, frame_spacing_m=35.0, buildings=0,
@@ -174,7 +220,9 @@ def case_high(work: Path) -> None:
     relief(flight, "high")
     baro = write_baro_csv(flight, truth, bias=25.0, sigma=3.0)
     plan = write_plan(flight, wps)
-    reference, dem = honest_inputs(flight, flight / "truth" / "orthophoto.tif")
+    shift = map_shift(11, fixed_shift)
+    print(f"[high] reference shifted by ({shift[0]:+.2f}, {shift[1]:+.2f}) m = {np.hypot(*shift):.2f} m")
+    reference, dem = honest_inputs(flight, flight / "truth" / "orthophoto.tif", shift)
     common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
                   altitude_csv=str(baro), dem=dem, truth_file=str(flight / "truth" / "poses.json"))
     vo = run("high VO only", output=str(work / "high_vo.gpkg"), **common)
@@ -187,28 +235,50 @@ def case_high(work: Path) -> None:
     growth("high", ref.output)
     per_km("high", ref, ref.output)
     coverage("high", ref.output)
+    own_error("high", ref.output, shift)
 
 
-def case_low(work: Path) -> None:
+def case_low(work: Path, seeds, shift=None) -> None:
+    """The low route for each seed (flight, reference look, DEM error and map shift drawn per seed), then the
+    mean over the seeds."""
+    rows = []
+    for seed in seeds:
+        rows.append(low_seed(work, seed, shift))
+    if len(rows) > 1:
+        keys = rows[0].keys()
+        print("[low] over seeds " + ", ".join(str(s) for s in seeds) + ": " +
+              ", ".join(f"{k} {np.mean([r[k] for r in rows]):.2f}" for k in keys))
+
+
+def low_seed(work: Path, seed: int, fixed_shift=None) -> dict:
     wps = ((-250.0, -250.0), (250.0, -250.0), (250.0, 250.0))
-    flight, truth = simulate(work, "low18", scene_raster=str(TILE), dem_raster=str(DEM), width=640, height=480,
+    name = "low18" if seed == 12 else f"low18-s{seed}"
+    flight, truth = simulate(work, name, scene_raster=str(TILE), dem_raster=str(DEM), width=640, height=480,
                              altitude=300.0, waypoints=wps, frame_spacing_m=10.0, buildings=40, water=False,
-                             gcp_targets=0, tilt_jitter_deg=1.0, seed=12)
-    relief(flight, "low")
-    reference, dem = honest_inputs(flight, flight / "truth" / "orthophoto.tif")
+                             gcp_targets=0, tilt_jitter_deg=1.0, seed=seed)
+    label = f"low s{seed}"
+    relief(flight, label)
+    shift = map_shift(seed, fixed_shift)
+    print(f"[{label}] reference shifted by ({shift[0]:+.2f}, {shift[1]:+.2f}) m = {np.hypot(*shift):.2f} m")
+    reference, dem = honest_inputs(flight, flight / "truth" / "orthophoto.tif", shift, seed=seed - 12)
     common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
                   dem=dem, truth_file=str(flight / "truth" / "poses.json"))
-    vo = run("low VO only", output=str(work / "low_vo.gpkg"), **common)
-    ref = run("low with fixes", output=str(work / "low_ref.gpkg"), reference=reference,
+    vo = run(f"{label} VO only", output=str(work / f"{name}_vo.gpkg"), **common)
+    ref = run(f"{label} with fixes", output=str(work / f"{name}_ref.gpkg"), reference=reference,
               reference_feature=reference_feature(), cache_dir=str(work), **common)
-    shapes = run("low with fixes + shapes", output=str(work / "low_shapes.gpkg"), reference=reference,
-                 reference_feature=reference_feature(), cache_dir=str(work), use_shapes=True,
-                 outlines=str(flight / "truth" / "buildings.gpkg"), **common)
-    table("low VO only", vo)
-    table("low with fixes", ref)
-    table("low with fixes + shapes", shapes)
-    per_km("low", ref, ref.output)
-    coverage("low", ref.output)
+    table(f"{label} VO only", vo)
+    table(f"{label} with fixes", ref)
+    if seed == 12:
+        shapes = run(f"{label} with fixes + shapes", output=str(work / f"{name}_shapes.gpkg"), reference=reference,
+                     reference_feature=reference_feature(), cache_dir=str(work), use_shapes=True,
+                     outlines=str(flight / "truth" / "buildings.gpkg"), **common)
+        table(f"{label} with fixes + shapes", shapes)
+    per_km(label, ref, ref.output)
+    cov = coverage(label, ref.output)
+    own = own_error(label, ref.output, shift)
+    return {"shift": float(np.hypot(*shift)), "filtered": ref.stats["filtered"].mean,
+            "smoothed": ref.stats["smoothed"].mean, "own filtered": own["filtered"], "own smoothed": own["smoothed"],
+            "ellipse filtered": cov.get("filtered", np.nan), "ellipse smoothed": cov.get("smoothed", np.nan)}
 
 
 def case_rate(work: Path) -> None:
@@ -235,6 +305,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--case", choices=("high", "low", "rate", "all"), default="all")
     parser.add_argument("--work", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-tracking"))
+    parser.add_argument("--seeds", default="12", help="low route: comma-separated flight seeds (12 = the default)")
+    parser.add_argument("--shift", default=None, help="reference shift 'east,north' in metres (default: drawn per "
+                        "seed from N(0, 2 m) per axis)")
     parser.add_argument("--verbose", action="store_true")
     args = parser.parse_args()
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
@@ -243,8 +316,12 @@ def main() -> None:
     work.mkdir(parents=True, exist_ok=True)
     if args.case in ("high", "low") and not SHARED.is_dir():
         sys.exit(f"{SHARED} is absent: the high/low cases need the shared swellendam data")
+    shift = tuple(float(v) for v in args.shift.split(",")) if args.shift else None
+    seeds = [int(v) for v in args.seeds.split(",")]
+    cases = {"high": lambda: case_high(work, shift), "low": lambda: case_low(work, seeds, shift),
+             "rate": lambda: case_rate(work)}
     for name in (("rate", "low", "high") if args.case == "all" else (args.case,)):
-        {"high": case_high, "low": case_low, "rate": case_rate}[name](work)
+        cases[name]()
 
 
 if __name__ == "__main__":

@@ -1,16 +1,18 @@
 """Kalman filter in the plane with an apparent position: VO and same-tilt fixes move it, a smooth path follows it.
 
-State [px, py, vx, vy, qx, qy, bx, by] in metres and metres per frame (the time step is one frame). p is the
+State [px, py, vx, vy, qx, qy, bx, by, ax, ay] in metres and metres per frame (the time step is one frame). p is the
 camera's true position, flown at a near-constant velocity that turns with the heading; q is where
 the frame's nadir appears when cast with the estimated tilt: q = p + e, e = h tan(tilt error) being
 new in every frame. Visual odometry measures q_b - q_a (the tilt errors of both frames telescope
 instead of accumulating), and the prior on e (zero, one sigma h tan(tilt sigma)) pulls the
 smooth p to q, so that the per-frame tilt errors average out along the path instead of entering it (q
 itself is left to odometry and fixes: pulling it to the path would add the path's lag to the odometry).
-Fixes measure p (a resection solving its own attitude) or q (eq. 11, cast with the filter's tilt)
-plus b, the error the fixes share over many frames (the reference layer's georeferencing, a resection's
-attitude biased by the DEM's slope errors): a Gauss-Markov state of stationary one-sigma `bias_sigma` and
-correlation length `bias_frames`, so that averaging fixes does not claim to remove it. Fixes are gated
+Fixes measure p + b + a (a resection solving its own attitude) or q + b (eq. 11, cast with the filter's tilt).
+b is the reference layer's georeferencing error, one constant for the flight (one-sigma `map_sigma`): no number
+of fixes averages it out, only an absolute position (the start's GPS) measures it. a is the resection's
+attitude biased by the DEM's slope errors, alike in neighbouring frames: a Gauss-Markov state of stationary
+one-sigma `bias_sigma` and correlation length `bias_frames`. Where both fixes of a frame are used, their
+difference measures a (through the white tilt error e), so the DEM's slope does not become the path's. Fixes are gated
 by their Mahalanobis distance. When the apparent position leaves the path by more than the same gate (a
 line change, a reversal at constant yaw), the path's position and velocity are let go for that frame.
 A Rauch-Tung-Striebel pass smooths the track afterwards.
@@ -25,11 +27,11 @@ import numpy as np
 
 from ..errors import InputError
 
-P_IDX, V_IDX, Q_IDX, B_IDX = slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 8)
-N = 8
-H_POS = np.hstack([np.eye(2), np.zeros((2, 4)), np.eye(2)])  # p + b
-H_APP = np.hstack([np.zeros((2, 4)), np.eye(2), np.eye(2)])  # q + b
-H_OFFSET = np.hstack([-np.eye(2), np.zeros((2, 2)), np.eye(2), np.zeros((2, 2))])  # q - p = e
+P_IDX, V_IDX, Q_IDX, B_IDX, A_IDX = slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 8), slice(8, 10)
+N = 10
+H_POS = np.hstack([np.eye(2), np.zeros((2, 4)), np.eye(2), np.eye(2)])  # p + b + a
+H_APP = np.hstack([np.zeros((2, 4)), np.eye(2), np.eye(2), np.zeros((2, 2))])  # q + b
+H_OFFSET = np.hstack([-np.eye(2), np.zeros((2, 2)), np.eye(2), np.zeros((2, 4))])  # q - p = e
 CHI2_2DOF_999 = 13.8155
 MIN_OFFSET_SIGMA = 0.05  # m: exact attitude still leaves q and p a little apart (numerical conditioning)
 
@@ -41,7 +43,7 @@ class KalmanConfig:
     accel_sigma: float = 0.5  # m / frame^2, how fast the velocity may change besides turning with the heading
     start_sigma: float = 5.0  # m, uncertainty of the start position
     gate_chi2: float = CHI2_2DOF_999
-    bias_frames: float = 30.0  # correlation length (frames) of the error the fixes share
+    bias_frames: float = 30.0  # correlation length (frames) of the resections' DEM-biased attitude
 
     def __post_init__(self) -> None:
         if self.accel_sigma <= 0 or self.start_sigma <= 0 or self.gate_chi2 <= 0 or self.bias_frames <= 0:
@@ -64,13 +66,14 @@ class ConstantVelocityKalman:
     history: List[Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=list)
 
     @classmethod
-    def start(cls, position, cfg: KalmanConfig, speed_sigma: float = 100.0,
-              bias_sigma: float = 0.0) -> "ConstantVelocityKalman":
-        """Filter at a known start position with an unknown velocity (q starts at p), the fixes' shared error
-        of one-sigma `bias_sigma` (m)."""
-        x = np.array([position[0], position[1], 0.0, 0.0, position[0], position[1], 0.0, 0.0], float)
-        s2, b2 = cfg.start_sigma ** 2, max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
-        P = np.diag([s2, s2, speed_sigma ** 2, speed_sigma ** 2, s2, s2, b2, b2])
+    def start(cls, position, cfg: KalmanConfig, speed_sigma: float = 100.0, bias_sigma: float = 0.0,
+              map_sigma: float = 0.0) -> "ConstantVelocityKalman":
+        """Filter at a known start position with an unknown velocity (q starts at p), the reference map's
+        georeferencing error of one-sigma `map_sigma` (m) and the resections' of `bias_sigma` (m)."""
+        x = np.array([position[0], position[1], 0.0, 0.0, position[0], position[1], 0.0, 0.0, 0.0, 0.0], float)
+        s2, b2 = cfg.start_sigma ** 2, max(map_sigma, MIN_OFFSET_SIGMA) ** 2
+        a2 = max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
+        P = np.diag([s2, s2, speed_sigma ** 2, speed_sigma ** 2, s2, s2, b2, b2, a2, a2])
         P[0, 4] = P[4, 0] = P[1, 5] = P[5, 1] = s2
         P[Q_IDX, Q_IDX] += np.eye(2) * MIN_OFFSET_SIGMA ** 2
         kf = cls(cfg, x, P)
@@ -102,11 +105,11 @@ class ConstantVelocityKalman:
         """Advance one frame. The path flies on at its velocity turned by `turn_deg`; the apparent position moves
         by the VO displacement (m, one-sigma `sigma`), or with the path when there is none. `offset_sigma` (m)
         is this frame's tilt error on the ground, h tan(tilt sigma); `bias_sigma` (m) the stationary one-sigma
-        of the fixes' shared error."""
+        of the resections' shared attitude error (the map's error b stays as it is)."""
         q = self.cfg.accel_sigma ** 2
         rho = math.exp(-1.0 / self.cfg.bias_frames)
         F = np.eye(N)
-        F[B_IDX, B_IDX] = rho * np.eye(2)
+        F[A_IDX, A_IDX] = rho * np.eye(2)
         F[P_IDX, V_IDX] = np.eye(2)
         F[V_IDX, V_IDX] = _turn(turn_deg)
         G = np.zeros((N, 2))
@@ -118,7 +121,7 @@ class ConstantVelocityKalman:
         else:
             u[Q_IDX] = np.asarray(displacement, float)
         Q = q * (G @ G.T) + np.eye(N) * 1e-6
-        Q[B_IDX, B_IDX] += np.eye(2) * (1.0 - rho ** 2) * max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
+        Q[A_IDX, A_IDX] += np.eye(2) * (1.0 - rho ** 2) * max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
         if displacement is not None:
             Q[Q_IDX, Q_IDX] += np.eye(2) * sigma ** 2
         x_prior, P_prior = F @ self.x + u, F @ self.P @ F.T + Q
@@ -136,7 +139,7 @@ class ConstantVelocityKalman:
 
     def _update(self, H: np.ndarray, z: np.ndarray, R: np.ndarray, path_only: bool = False) -> None:
         """Kalman update (Joseph form, valid for any gain). `path_only`: only the path (p, v) moves, the
-        apparent position and the shared error keep what odometry and fixes made of them."""
+        apparent position and the fixes' shared errors keep what odometry and fixes made of them."""
         y = z - H @ self.x
         S = H @ self.P @ H.T + R
         K = self.P @ H.T @ np.linalg.inv(S)

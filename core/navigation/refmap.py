@@ -72,6 +72,7 @@ class Fix:
     yaw: float
     inliers: int
     method: str
+    apparent: Optional[Tuple[float, float]] = None  # a resection's matches cast by eq. 11 with the reported tilt
 
 
 @dataclass
@@ -371,12 +372,13 @@ def locate(pixels: np.ndarray, normalized: np.ndarray, world: np.ndarray, camera
     if not 0.5 * height < centre[2] - ground_z < 1.5 * height or R.T[2, 2] > -0.8:
         return None
     yaw_fix = math.degrees(math.atan2(up[0], up[1])) % 360.0
+    cast = _eq11(normalized[keep], world[keep], height, model, tilt)
     if tilt is not None:
         expected = rotation_nadir(yaw_fix, *tilt)[:, 2]
         if math.degrees(math.acos(min(1.0, float(expected @ R.T[:, 2])))) > cfg.max_tilt_error_deg:
-            return _eq11(normalized[keep], world[keep], height, model, tilt)
+            return cast
     return Fix(float(centre[0] + origin[0]), float(centre[1] + origin[1]), float(centre[2]), yaw_fix,
-               int(keep.sum()), "pnp")
+               int(keep.sum()), "pnp", (cast.x, cast.y))
 
 
 def _eq11(normalized: np.ndarray, world: np.ndarray, height: float, model: np.ndarray,

@@ -326,8 +326,9 @@ def _track(cfg: TrackConfig, inp: _Inputs, ref: Optional[ReferenceMap], outline_
            loop: Monitor) -> Tuple[List[_Row], ConstantVelocityKalman]:
     """The loop over the frames: odometry prediction, then a reference fix where one is found."""
     bias = _bias_sigma(cfg, inp.height(0, 0.0, inp.start)) if ref is not None else 0.0
-    st = _State(ConstantVelocityKalman.start(inp.start, cfg.kalman, bias_sigma=bias), inp.yaw0, inp.start.copy(),
-                inp.yaw0, np.zeros(2))
+    kf = ConstantVelocityKalman.start(inp.start, cfg.kalman, bias_sigma=bias,
+                                      map_sigma=cfg.reference_sigma_m if ref is not None else 0.0)
+    st = _State(kf, inp.yaw0, inp.start.copy(), inp.yaw0, np.zeros(2))
     od = cfg.odometry
     rows: List[_Row] = []
     for i, path in enumerate(inp.photos):
@@ -384,10 +385,9 @@ def _offset_sigma(inp: _Inputs, height: float) -> float:
 
 
 def _bias_sigma(cfg: TrackConfig, height: float) -> float:
-    """One-sigma (m) of the error the fixes share over many frames: the reference's georeferencing, and for
-    resections the attitude they solve, biased alike in neighbouring frames by the DEM's slope errors."""
-    pointing = height * math.tan(math.radians(PNP_TILT_SIGMA_DEG)) if cfg.fix_method == "pnp" else 0.0
-    return math.hypot(cfg.reference_sigma_m, pointing)
+    """One-sigma (m) of the error resections share over many frames: the attitude they solve, biased alike in
+    neighbouring frames by the DEM's slope errors (the reference's georeferencing is a state of its own)."""
+    return height * math.tan(math.radians(PNP_TILT_SIGMA_DEG)) if cfg.fix_method == "pnp" else 0.0
 
 
 def _turn_deg(yaw_a: float, yaw_b: float) -> float:
@@ -407,10 +407,14 @@ def _fix_step(st: _State, cfg: TrackConfig, inp: _Inputs, ref: ReferenceMap, out
     if fix is None:
         return None, False, height
     sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height)
-    if not st.kf.update_position((fix.x, fix.y), sigma, floor=0.01 * height + 2.0 * ref.image.res,
-                                 apparent=fix.method in APPARENT_FIXES):
+    floor = 0.01 * height + 2.0 * ref.image.res
+    if not st.kf.update_position((fix.x, fix.y), sigma, floor=floor, apparent=fix.method in APPARENT_FIXES):
         log.info("%s: reference fix rejected by the Kalman gate", inp.photos[i].name)
         return fix, False, height
+    if fix.apparent is not None:  # the same matches cast with the filter's tilt: measures the resection's bias
+        cast = Fix(*fix.apparent, None, fix.yaw, fix.inliers, APPARENT_FIXES[0])
+        st.kf.update_position(fix.apparent, cfg.fix_sigma_m or fix_sigma(cast, ref.image.res, height),
+                              floor=floor, apparent=True)
     if not inp.use_xmp:
         st.yaw = fix.yaw
     if fix.z is not None:
@@ -536,6 +540,9 @@ def _frames_layer(crs, names: List[str], rows: List[_Row], est: np.ndarray, vo: 
             "vo_inliers": r.vo_inliers,
             "fix_used": int(r.fix_used), "fix_method": r.fix.method if r.fix else "",
             "fix_inliers": r.fix.inliers if r.fix else 0,
+            "fix_x": r.fix.x if r.fix else None, "fix_y": r.fix.y if r.fix else None,
+            "fix_cast_x": r.fix.apparent[0] if r.fix and r.fix.apparent else None,
+            "fix_cast_y": r.fix.apparent[1] if r.fix and r.fix.apparent else None,
             "cov_xx": float(cov[0, 0]), "cov_xy": float(cov[0, 1]), "cov_yy": float(cov[1, 1]),
             "smooth_x": float(smooth[i, 0]), "smooth_y": float(smooth[i, 1]),
             "smooth_cov_xx": float(smooth_cov[i, 0, 0]), "smooth_cov_xy": float(smooth_cov[i, 0, 1]),
