@@ -142,6 +142,29 @@ def test_kalman_averages_per_frame_tilt_offsets_along_a_smooth_path():
                                                                                        smoothed.mean(), raw.mean())
 
 
+def test_kalman_learns_the_resection_bias_from_the_same_matches_cast_with_the_tilt():
+    """A resection on a DEM whose slope is wrong is off by a bias a (3.2 m here) shared by neighbouring frames;
+    the same matches cast with the reported tilt are off by each frame's tilt error e (4 m) instead. Both fixes
+    each frame: the filter learns a from their difference, and its path is well below a off; on resections alone
+    only the start's 5 m tells a apart from the path."""
+    n, sigma_e, a = 100, 4.0, np.array([3.0, -1.0])
+    p = np.stack([10.0 * np.arange(n), np.zeros(n)], axis=1)
+    errors = {False: [], True: []}
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        e = np.vstack([[0.0, 0.0], rng.normal(0.0, sigma_e, (n - 1, 2))])
+        for both in (False, True):
+            kf = ConstantVelocityKalman.start(p[0], KalmanConfig(), bias_sigma=3.0, map_sigma=0.05)
+            for k in range(1, n):
+                kf.predict(p[k] - p[k - 1] + e[k] - e[k - 1] + rng.normal(0.0, 0.3, 2), 0.3, sigma_e, 0.0, 3.0)
+                kf.update_position(p[k] + a + rng.normal(0.0, 1.0, 2), 1.0)
+                if both:
+                    kf.update_position(p[k] + e[k] + rng.normal(0.0, 1.0, 2), 1.0, apparent=True)
+            errors[both].append(np.hypot(*(kf.smoothed()[0] - p).T)[n // 2:].mean())
+    alone, both = np.mean(errors[False]), np.mean(errors[True])
+    assert both < 0.35 * np.hypot(*a) and both < 0.5 * alone, errors  # measured: 2.6 m alone, 0.83 m with both
+
+
 @pytest.mark.parametrize("turn", [180.0, 0.0])
 def test_kalman_follows_a_line_change_with_or_without_a_yaw_flip(turn):
     """A lawnmower line change: 5 frames east, a 40 m side step north, 5 frames back west, the heading

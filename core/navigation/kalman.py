@@ -11,10 +11,11 @@ Fixes measure p + b + a (a resection solving its own attitude) or q + b (eq. 11,
 b is the reference layer's georeferencing error, one constant for the flight (one-sigma `map_sigma`): no number
 of fixes averages it out, only an absolute position (the start's GPS) measures it. a is the resection's
 attitude biased by the DEM's slope errors, alike in neighbouring frames: a Gauss-Markov state of stationary
-one-sigma `bias_sigma` and correlation length `bias_frames`. Where both fixes of a frame are used, their
-difference measures a (through the white tilt error e), so the DEM's slope does not become the path's. Fixes are gated
-by their Mahalanobis distance. When the apparent position leaves the path by more than the same gate (a
-line change, a reversal at constant yaw), the path's position and velocity are let go for that frame.
+one-sigma `bias_sigma` and correlation length `bias_length_m` along the path (the DEM's errors are alike over
+about a kilometre). Where both fixes of a frame are used, their difference measures a (through the white tilt
+error e), so the DEM's slope does not become the path's. Fixes are gated by their Mahalanobis distance. When
+the apparent position leaves the path by more than the same gate (a line change, a reversal at constant yaw),
+the path's position and velocity are let go for that frame.
 A Rauch-Tung-Striebel pass smooths the track afterwards.
 """
 from __future__ import annotations
@@ -43,10 +44,10 @@ class KalmanConfig:
     accel_sigma: float = 0.5  # m / frame^2, how fast the velocity may change besides turning with the heading
     start_sigma: float = 5.0  # m, uncertainty of the start position
     gate_chi2: float = CHI2_2DOF_999
-    bias_frames: float = 30.0  # correlation length (frames) of the resections' DEM-biased attitude
+    bias_length_m: float = 1000.0  # correlation length (m flown) of the resections' DEM-biased attitude
 
     def __post_init__(self) -> None:
-        if self.accel_sigma <= 0 or self.start_sigma <= 0 or self.gate_chi2 <= 0 or self.bias_frames <= 0:
+        if self.accel_sigma <= 0 or self.start_sigma <= 0 or self.gate_chi2 <= 0 or self.bias_length_m <= 0:
             raise InputError("Kalman noise levels and gate must be positive")
 
 
@@ -107,7 +108,8 @@ class ConstantVelocityKalman:
         is this frame's tilt error on the ground, h tan(tilt sigma); `bias_sigma` (m) the stationary one-sigma
         of the resections' shared attitude error (the map's error b stays as it is)."""
         q = self.cfg.accel_sigma ** 2
-        rho = math.exp(-1.0 / self.cfg.bias_frames)
+        step = float(np.hypot(*(self.x[V_IDX] if displacement is None else displacement)))
+        rho = math.exp(-step / self.cfg.bias_length_m)
         F = np.eye(N)
         F[A_IDX, A_IDX] = rho * np.eye(2)
         F[P_IDX, V_IDX] = np.eye(2)
@@ -151,9 +153,10 @@ class ConstantVelocityKalman:
         prior = self.history[-1]
         self.history[-1] = (prior[0], prior[1], self.x.copy(), self.P.copy(), prior[4])
 
-    def update_position(self, position, sigma: float, floor: float = 0.0, apparent: bool = False) -> bool:
+    def update_position(self, position, sigma: float, floor: float = 0.0, apparent: bool = False,
+                        commit: bool = True) -> bool:
         """Fix (m) of the true position, or of the apparent one (`apparent`: cast with the filter's tilt);
-        rejected (False) when it fails the gate, whose spread is at least `floor`."""
+        rejected (False) when it fails the gate, whose spread is at least `floor`. `commit` False: the gate only."""
         H = H_APP if apparent else H_POS
         R = np.eye(2) * sigma ** 2
         z = np.asarray(position, float)
@@ -161,6 +164,24 @@ class ConstantVelocityKalman:
         S = H @ self.P @ H.T + R + np.eye(2) * floor ** 2
         if float(y @ np.linalg.solve(S, y)) > self.cfg.gate_chi2:
             return False
+        if commit:
+            self._update(H, z, R)
+        return True
+
+    def update_resection(self, position, sigma: float, cast, cast_sigma: float, shared_sigma: float,
+                         floor: float = 0.0) -> bool:
+        """A resection (m, of the true position) and its matches cast with the filter's tilt (of the apparent
+        one) in one update: both carry the same matches' error, of one-sigma `shared_sigma` (m). The resection
+        is gated as update_position; a cast that fails its own gate is left out."""
+        if not self.update_position(position, sigma, floor, commit=False):
+            return False
+        H = np.vstack([H_POS, H_APP])
+        R = np.block([[np.eye(2) * sigma ** 2, np.eye(2) * shared_sigma ** 2],
+                      [np.eye(2) * shared_sigma ** 2, np.eye(2) * cast_sigma ** 2]])
+        z = np.concatenate([np.asarray(position, float), np.asarray(cast, float)])
+        if not self.update_position(cast, cast_sigma, floor, apparent=True, commit=False):
+            self._update(H_POS, z[:2], R[:2, :2])
+            return True
         self._update(H, z, R)
         return True
 

@@ -46,7 +46,8 @@ from .shapefix import outline_mask, shape_fix
 log = logging.getLogger(__name__)
 
 HEADING_SOURCES = ("auto", "xmp", "image")
-PNP_TILT_SIGMA_DEG = 0.4  # attitude error of a resection fix, as a pointing error of its position
+PNP_TILT_SIGMA_DEG = 0.4  # resections' attitude error shared over ~1 km (DEM slope errors; measured 0.27 deg)
+PNP_PERSPECTIVE = 3.5  # resection's own pointing error: this x match error / (tan^2(half FOV) sqrt(inliers))
 APPARENT_FIXES = ("eq11",)  # fix methods cast with the frame's estimated tilt: they measure the apparent position
 ALTITUDE_SIGMA_M = 10.0  # error of the altitude (barometer, GPS or XMP relative) before any fix has measured it
 ALTITUDE_DRIFT_M = 0.1  # how much the altitude offset may change per frame (barometer drift)
@@ -406,15 +407,16 @@ def _fix_step(st: _State, cfg: TrackConfig, inp: _Inputs, ref: ReferenceMap, out
                         _search_radius(camera, height, st.kf.sigma), height, st.yaw, 3.0 * st.kf.sigma + 10.0)
     if fix is None:
         return None, False, height
-    sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height)
+    sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, camera)
     floor = 0.01 * height + 2.0 * ref.image.res
-    if not st.kf.update_position((fix.x, fix.y), sigma, floor=floor, apparent=fix.method in APPARENT_FIXES):
+    if fix.apparent is not None:  # the same matches cast with the filter's tilt: measures the resection's bias
+        cast_sigma = cfg.fix_sigma_m or match_sigma(fix, ref.image.res)
+        used = st.kf.update_resection((fix.x, fix.y), sigma, fix.apparent, cast_sigma, min(sigma, cast_sigma), floor)
+    else:
+        used = st.kf.update_position((fix.x, fix.y), sigma, floor=floor, apparent=fix.method in APPARENT_FIXES)
+    if not used:
         log.info("%s: reference fix rejected by the Kalman gate", inp.photos[i].name)
         return fix, False, height
-    if fix.apparent is not None:  # the same matches cast with the filter's tilt: measures the resection's bias
-        cast = Fix(*fix.apparent, None, fix.yaw, fix.inliers, APPARENT_FIXES[0])
-        st.kf.update_position(fix.apparent, cfg.fix_sigma_m or fix_sigma(cast, ref.image.res, height),
-                              floor=floor, apparent=True)
     if not inp.use_xmp:
         st.yaw = fix.yaw
     if fix.z is not None:
@@ -446,14 +448,21 @@ def _altitudes(cfg: TrackConfig, metas: Sequence[PhotoMeta], start_ground: float
                      "give an altitude CSV")
 
 
-def fix_sigma(fix: Fix, res: float, height: float) -> float:
-    """One-sigma error (m) of a fix: reference pixels, shrinking with the inliers, plus for a resection the error
-    of its own attitude. Fixes cast with the filter's tilt (APPARENT_FIXES) measure the apparent position, whose
-    tilt error the filter carries itself."""
-    sigma = 2.0 * res * (1.0 + 30.0 / max(fix.inliers, 1))
-    if fix.method == "pnp":  # the resection's own attitude error (tilt/translation ambiguity): measured ~0.4 deg
-        sigma += height * math.tan(math.radians(PNP_TILT_SIGMA_DEG))
+def fix_sigma(fix: Fix, res: float, camera: Camera) -> float:
+    """One-sigma error (m) of a fix: the matches' error (reference pixels, shrinking with the inliers), plus for a
+    resection the error of its own attitude read from the perspective across the frame, whose lever is
+    tan^2(half field of view) (measured: 0.4 m at 300 m and 74 deg, 5.7 m at 1000 m and 40 deg). Fixes cast with
+    the filter's tilt (APPARENT_FIXES) measure the apparent position, whose tilt error the filter carries itself."""
+    sigma = match_sigma(fix, res)
+    if fix.method == "pnp":
+        lever = (0.5 * camera.width / camera.fx) ** 2
+        sigma += PNP_PERSPECTIVE * res / (lever * math.sqrt(max(fix.inliers, 1)))
     return sigma
+
+
+def match_sigma(fix: Fix, res: float) -> float:
+    """One-sigma error (m) of a fix's matches: reference pixels, shrinking with the inliers."""
+    return 2.0 * res * (1.0 + 30.0 / max(fix.inliers, 1))
 
 
 def _reference_fix(ref: ReferenceMap, cfg: TrackConfig, i: int, gray: np.ndarray, camera: Camera,
