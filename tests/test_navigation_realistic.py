@@ -85,8 +85,15 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
     result = _run(case, tmp_path / "real.gpkg")
     filtered, vo = result.stats["filtered"], result.stats["vo_only"]
     assert result.fixes >= 0.8 * flight.frames
-    assert filtered.mean < 3.0 and filtered.max < 6.0 and filtered.mean < 0.5 * vo.mean, (filtered, vo)  # 2.79, 2.40 m
+    assert filtered.mean < 3.0 and filtered.max < 6.0 and filtered.mean < 0.5 * vo.mean, (filtered, vo)  # 2.84, 2.40 m
     frames = gpd.read_file(result.output, layer="frames")
+    # in the map's frame (the truth moved by the reference's shift) the track is what the tracker adds: only the
+    # start's GPS (5 m) measures the shift itself, so against the truth most of its 2.5 m stays
+    own = np.hypot(frames["x"] - frames["true_x"] - SHIFT[0], frames["y"] - frames["true_y"] - SHIFT[1])
+    assert own.mean() < 1.6, own.mean()  # 1.13 m PyPI (before the resection's bias was a state: 1.0 m)
+    fixed = frames["fix_used"] == 1
+    fix_err = np.hypot(frames["fix_x"] - frames["true_x"] - SHIFT[0], frames["fix_y"] - frames["true_y"] - SHIFT[1])
+    assert fixed.sum() == result.fixes and fix_err[fixed].mean() < 3.0, fix_err[fixed].mean()
     e = np.stack([frames["x"] - frames["true_x"], frames["y"] - frames["true_y"]], axis=1)
     cov = np.stack([np.stack([frames["cov_xx"], frames["cov_xy"]], 1), np.stack([frames["cov_xy"], frames["cov_yy"]],
                                                                                  1)], 1)

@@ -42,12 +42,13 @@ class KalmanConfig:
     """Noise levels: acceleration (process) per frame, start, and the gate applied to fixes."""
 
     accel_sigma: float = 0.5  # m / frame^2, how fast the velocity may change besides turning with the heading
+    accel_fraction: float = 0.06  # ... and at least this fraction of the frame's step: faster flights wander more
     start_sigma: float = 5.0  # m, uncertainty of the start position
     gate_chi2: float = CHI2_2DOF_999
     bias_length_m: float = 1000.0  # correlation length (m flown) of the resections' DEM-biased attitude
 
     def __post_init__(self) -> None:
-        if self.accel_sigma <= 0 or self.start_sigma <= 0 or self.gate_chi2 <= 0 or self.bias_length_m <= 0:
+        if min(self.accel_sigma, self.start_sigma, self.gate_chi2, self.bias_length_m) <= 0 or self.accel_fraction < 0:
             raise InputError("Kalman noise levels and gate must be positive")
 
 
@@ -68,15 +69,16 @@ class ConstantVelocityKalman:
 
     @classmethod
     def start(cls, position, cfg: KalmanConfig, speed_sigma: float = 100.0, bias_sigma: float = 0.0,
-              map_sigma: float = 0.0) -> "ConstantVelocityKalman":
-        """Filter at a known start position with an unknown velocity (q starts at p), the reference map's
-        georeferencing error of one-sigma `map_sigma` (m) and the resections' of `bias_sigma` (m)."""
+              map_sigma: float = 0.0, offset_sigma: float = 0.0) -> "ConstantVelocityKalman":
+        """Filter at a known start position with an unknown velocity, the first frame's apparent position q off
+        p by its tilt error (one-sigma `offset_sigma`, m), the reference map's georeferencing error of one-sigma
+        `map_sigma` (m) and the resections' of `bias_sigma` (m)."""
         x = np.array([position[0], position[1], 0.0, 0.0, position[0], position[1], 0.0, 0.0, 0.0, 0.0], float)
         s2, b2 = cfg.start_sigma ** 2, max(map_sigma, MIN_OFFSET_SIGMA) ** 2
         a2 = max(bias_sigma, MIN_OFFSET_SIGMA) ** 2
         P = np.diag([s2, s2, speed_sigma ** 2, speed_sigma ** 2, s2, s2, b2, b2, a2, a2])
         P[0, 4] = P[4, 0] = P[1, 5] = P[5, 1] = s2
-        P[Q_IDX, Q_IDX] += np.eye(2) * MIN_OFFSET_SIGMA ** 2
+        P[Q_IDX, Q_IDX] += np.eye(2) * max(offset_sigma, MIN_OFFSET_SIGMA) ** 2
         kf = cls(cfg, x, P)
         kf.history.append((x.copy(), P.copy(), x.copy(), P.copy(), np.eye(N)))
         return kf
@@ -107,8 +109,9 @@ class ConstantVelocityKalman:
         by the VO displacement (m, one-sigma `sigma`), or with the path when there is none. `offset_sigma` (m)
         is this frame's tilt error on the ground, h tan(tilt sigma); `bias_sigma` (m) the stationary one-sigma
         of the resections' shared attitude error (the map's error b stays as it is)."""
-        q = self.cfg.accel_sigma ** 2
         step = float(np.hypot(*(self.x[V_IDX] if displacement is None else displacement)))
+        accel = max(self.cfg.accel_sigma, self.cfg.accel_fraction * step)
+        q = accel ** 2
         rho = math.exp(-step / self.cfg.bias_length_m)
         F = np.eye(N)
         F[A_IDX, A_IDX] = rho * np.eye(2)
@@ -132,7 +135,7 @@ class ConstantVelocityKalman:
         if float(gap @ np.linalg.solve(H_OFFSET @ P_prior @ H_OFFSET.T + R, gap)) > self.cfg.gate_chi2:
             # a manoeuvre the smooth path cannot follow (a line change, a reversal at constant yaw): the path
             # takes the odometry's word for where it went and learns its velocity again
-            jump = float(gap @ gap) + self.cfg.accel_sigma ** 2
+            jump = float(gap @ gap) + q
             P_prior[P_IDX, P_IDX] += np.eye(2) * jump
             P_prior[V_IDX, V_IDX] += np.eye(2) * jump
         self.history.append((x_prior.copy(), P_prior.copy(), x_prior.copy(), P_prior.copy(), F))

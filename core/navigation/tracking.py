@@ -326,9 +326,11 @@ def _reference_map(cfg: TrackConfig, inp: _Inputs, monitor: Monitor) -> Referenc
 def _track(cfg: TrackConfig, inp: _Inputs, ref: Optional[ReferenceMap], outline_mask: Optional[np.ndarray],
            loop: Monitor) -> Tuple[List[_Row], ConstantVelocityKalman]:
     """The loop over the frames: odometry prediction, then a reference fix where one is found."""
-    bias = _bias_sigma(cfg, inp.height(0, 0.0, inp.start)) if ref is not None else 0.0
+    h0 = inp.height(0, 0.0, inp.start)
+    bias = _bias_sigma(cfg, h0) if ref is not None else 0.0
     kf = ConstantVelocityKalman.start(inp.start, cfg.kalman, bias_sigma=bias,
-                                      map_sigma=cfg.reference_sigma_m if ref is not None else 0.0)
+                                      map_sigma=cfg.reference_sigma_m if ref is not None else 0.0,
+                                      offset_sigma=_offset_sigma(inp, h0))
     st = _State(kf, inp.yaw0, inp.start.copy(), inp.yaw0, np.zeros(2))
     od = cfg.odometry
     rows: List[_Row] = []
