@@ -46,7 +46,7 @@ from .shapefix import outline_mask, shape_fix
 log = logging.getLogger(__name__)
 
 HEADING_SOURCES = ("auto", "xmp", "image")
-PNP_TILT_SIGMA_DEG = 0.4  # resections' attitude error shared over ~1 km (DEM slope errors; measured 0.27 deg)
+PNP_TILT_SIGMA_DEG = 0.3  # resections' attitude error shared over ~1 km (DEM slope errors): measured 0.26-0.28 deg
 PNP_PERSPECTIVE = 3.5  # resection's own pointing error: this x match error / (tan^2(half FOV) sqrt(inliers))
 APPARENT_FIXES = ("eq11",)  # fix methods cast with the frame's estimated tilt: they measure the apparent position
 ALTITUDE_SIGMA_M = 10.0  # error of the altitude (barometer, GPS or XMP relative) before any fix has measured it
