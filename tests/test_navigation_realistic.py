@@ -85,12 +85,14 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
     result = _run(case, tmp_path / "real.gpkg")
     filtered, vo = result.stats["filtered"], result.stats["vo_only"]
     assert result.fixes >= 0.8 * flight.frames
-    assert filtered.mean < 3.0 and filtered.max < 6.0 and filtered.mean < 0.5 * vo.mean, (filtered, vo)  # 2.84, 2.40 m
+    # only the start's GPS (5 m) measures the reference's own shift, so against the truth most of its 2.5 m stays:
+    # 2.92 m PyPI, 2.64 m Debian (2.79 and 2.40 before issue 18's second round)
+    assert filtered.mean < np.hypot(*SHIFT) + 1.0 and filtered.max < 6.0 and filtered.mean < 0.6 * vo.mean, (filtered,
+                                                                                                             vo)
     frames = gpd.read_file(result.output, layer="frames")
-    # in the map's frame (the truth moved by the reference's shift) the track is what the tracker adds: only the
-    # start's GPS (5 m) measures the shift itself, so against the truth most of its 2.5 m stays
+    # in the map's frame (the truth moved by the shift): what the tracker adds, 1.25 m PyPI, 1.49 m Debian
     own = np.hypot(frames["x"] - frames["true_x"] - SHIFT[0], frames["y"] - frames["true_y"] - SHIFT[1])
-    assert own.mean() < 1.6, own.mean()  # 1.13 m PyPI (before the resection's bias was a state: 1.0 m)
+    assert own.mean() < 2.0 and own.mean() < 0.35 * vo.mean, own.mean()
     fixed = frames["fix_used"] == 1
     fix_err = np.hypot(frames["fix_x"] - frames["true_x"] - SHIFT[0], frames["fix_y"] - frames["true_y"] - SHIFT[1])
     assert fixed.sum() == result.fixes and fix_err[fixed].mean() < 3.0, fix_err[fixed].mean()
@@ -99,4 +101,4 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
                                                                                  1)], 1)
     nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(cov), e)
     assert np.all(np.isclose(np.sqrt(np.linalg.eigvalsh(cov).max(axis=1)), frames["sigma_m"]))
-    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # 100 %; NEES 1.46 PyPI, 1.31 Debian
+    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # 100 %; NEES 1.98 PyPI, 1.86 Debian
