@@ -5,7 +5,8 @@ composed here in one visible loop:
 frame features -> motion -> metres through h = a - e -> Kalman prediction -> (every few frames)
 reference fix -> gated Kalman position update (and the altitude offset from the fix's height).
 The filter (core.navigation.kalman) keeps each frame's tilt error apart from the smooth path, and the
-error all fixes share (the reference's georeferencing) as a state of its own.
+error all fixes share (the reference's georeferencing) and the resections' DEM-biased attitude as states of
+their own; the latter is learned from each resection's matches cast again with the frame's tilt.
 Where the local-feature fixes find nothing, building shapes matched to an outline layer can give the fix
 (use_shapes, core.navigation.shapefix).
 A dead-reckoning track (VO only) is carried alongside for comparison, and the Kalman track is smoothed (RTS)
