@@ -5,7 +5,8 @@ composed here in one visible loop:
 frame features -> motion -> metres through h = a - e -> Kalman prediction -> (every few frames)
 reference fix -> gated Kalman position update (and the altitude offset from the fix's height).
 The filter (core.navigation.kalman) keeps each frame's tilt error apart from the smooth path, and the
-error all fixes share (the reference's georeferencing) as a state of its own.
+error all fixes share (the reference's georeferencing) and the resections' DEM-biased attitude as states of
+their own; the latter is learned from each resection's matches cast again with the frame's tilt.
 Where the local-feature fixes find nothing, building shapes matched to an outline layer can give the fix
 (use_shapes, core.navigation.shapefix).
 A dead-reckoning track (VO only) is carried alongside for comparison, and the Kalman track is smoothed (RTS)
@@ -46,7 +47,8 @@ from .shapefix import outline_mask, shape_fix
 log = logging.getLogger(__name__)
 
 HEADING_SOURCES = ("auto", "xmp", "image")
-PNP_TILT_SIGMA_DEG = 0.4  # attitude error of a resection fix, as a pointing error of its position
+PNP_TILT_SIGMA_DEG = 0.3  # resections' attitude error shared over ~1 km (DEM slope errors): measured 0.26-0.28 deg
+PNP_PERSPECTIVE = 3.5  # resection's own pointing error: this x match error / (tan^2(half FOV) sqrt(inliers))
 APPARENT_FIXES = ("eq11",)  # fix methods cast with the frame's estimated tilt: they measure the apparent position
 ALTITUDE_SIGMA_M = 10.0  # error of the altitude (barometer, GPS or XMP relative) before any fix has measured it
 ALTITUDE_DRIFT_M = 0.1  # how much the altitude offset may change per frame (barometer drift)
@@ -325,9 +327,12 @@ def _reference_map(cfg: TrackConfig, inp: _Inputs, monitor: Monitor) -> Referenc
 def _track(cfg: TrackConfig, inp: _Inputs, ref: Optional[ReferenceMap], outline_mask: Optional[np.ndarray],
            loop: Monitor) -> Tuple[List[_Row], ConstantVelocityKalman]:
     """The loop over the frames: odometry prediction, then a reference fix where one is found."""
-    bias = _bias_sigma(cfg, inp.height(0, 0.0, inp.start)) if ref is not None else 0.0
-    st = _State(ConstantVelocityKalman.start(inp.start, cfg.kalman, bias_sigma=bias), inp.yaw0, inp.start.copy(),
-                inp.yaw0, np.zeros(2))
+    h0 = inp.height(0, 0.0, inp.start)
+    bias = _bias_sigma(cfg, h0) if ref is not None else 0.0
+    kf = ConstantVelocityKalman.start(inp.start, cfg.kalman, bias_sigma=bias,
+                                      map_sigma=cfg.reference_sigma_m if ref is not None else 0.0,
+                                      offset_sigma=_offset_sigma(inp, h0))
+    st = _State(kf, inp.yaw0, inp.start.copy(), inp.yaw0, np.zeros(2))
     od = cfg.odometry
     rows: List[_Row] = []
     for i, path in enumerate(inp.photos):
@@ -384,10 +389,9 @@ def _offset_sigma(inp: _Inputs, height: float) -> float:
 
 
 def _bias_sigma(cfg: TrackConfig, height: float) -> float:
-    """One-sigma (m) of the error the fixes share over many frames: the reference's georeferencing, and for
-    resections the attitude they solve, biased alike in neighbouring frames by the DEM's slope errors."""
-    pointing = height * math.tan(math.radians(PNP_TILT_SIGMA_DEG)) if cfg.fix_method == "pnp" else 0.0
-    return math.hypot(cfg.reference_sigma_m, pointing)
+    """One-sigma (m) of the error resections share over many frames: the attitude they solve, biased alike in
+    neighbouring frames by the DEM's slope errors (the reference's georeferencing is a state of its own)."""
+    return height * math.tan(math.radians(PNP_TILT_SIGMA_DEG)) if cfg.fix_method == "pnp" else 0.0
 
 
 def _turn_deg(yaw_a: float, yaw_b: float) -> float:
@@ -406,9 +410,14 @@ def _fix_step(st: _State, cfg: TrackConfig, inp: _Inputs, ref: ReferenceMap, out
                         _search_radius(camera, height, st.kf.sigma), height, st.yaw, 3.0 * st.kf.sigma + 10.0)
     if fix is None:
         return None, False, height
-    sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, height)
-    if not st.kf.update_position((fix.x, fix.y), sigma, floor=0.01 * height + 2.0 * ref.image.res,
-                                 apparent=fix.method in APPARENT_FIXES):
+    sigma = cfg.fix_sigma_m or fix_sigma(fix, ref.image.res, camera)
+    floor = 0.01 * height + 2.0 * ref.image.res
+    if fix.apparent is not None:  # the same matches cast with the filter's tilt: measures the resection's bias
+        cast_sigma = cfg.fix_sigma_m or match_sigma(fix, ref.image.res)
+        used = st.kf.update_resection((fix.x, fix.y), sigma, fix.apparent, cast_sigma, min(sigma, cast_sigma), floor)
+    else:
+        used = st.kf.update_position((fix.x, fix.y), sigma, floor=floor, apparent=fix.method in APPARENT_FIXES)
+    if not used:
         log.info("%s: reference fix rejected by the Kalman gate", inp.photos[i].name)
         return fix, False, height
     if not inp.use_xmp:
@@ -442,14 +451,21 @@ def _altitudes(cfg: TrackConfig, metas: Sequence[PhotoMeta], start_ground: float
                      "give an altitude CSV")
 
 
-def fix_sigma(fix: Fix, res: float, height: float) -> float:
-    """One-sigma error (m) of a fix: reference pixels, shrinking with the inliers, plus for a resection the error
-    of its own attitude. Fixes cast with the filter's tilt (APPARENT_FIXES) measure the apparent position, whose
-    tilt error the filter carries itself."""
-    sigma = 2.0 * res * (1.0 + 30.0 / max(fix.inliers, 1))
-    if fix.method == "pnp":  # the resection's own attitude error (tilt/translation ambiguity): measured ~0.4 deg
-        sigma += height * math.tan(math.radians(PNP_TILT_SIGMA_DEG))
+def fix_sigma(fix: Fix, res: float, camera: Camera) -> float:
+    """One-sigma error (m) of a fix: the matches' error (reference pixels, shrinking with the inliers), plus for a
+    resection the error of its own attitude read from the perspective across the frame, whose lever is
+    tan^2(half field of view) (measured: 0.4 m at 300 m and 74 deg, 5.7 m at 1000 m and 40 deg). Fixes cast with
+    the filter's tilt (APPARENT_FIXES) measure the apparent position, whose tilt error the filter carries itself."""
+    sigma = match_sigma(fix, res)
+    if fix.method == "pnp":
+        lever = (0.5 * camera.width / camera.fx) ** 2
+        sigma += PNP_PERSPECTIVE * res / (lever * math.sqrt(max(fix.inliers, 1)))
     return sigma
+
+
+def match_sigma(fix: Fix, res: float) -> float:
+    """One-sigma error (m) of a fix's matches: reference pixels, shrinking with the inliers."""
+    return 2.0 * res * (1.0 + 30.0 / max(fix.inliers, 1))
 
 
 def _reference_fix(ref: ReferenceMap, cfg: TrackConfig, i: int, gray: np.ndarray, camera: Camera,
@@ -536,6 +552,9 @@ def _frames_layer(crs, names: List[str], rows: List[_Row], est: np.ndarray, vo: 
             "vo_inliers": r.vo_inliers,
             "fix_used": int(r.fix_used), "fix_method": r.fix.method if r.fix else "",
             "fix_inliers": r.fix.inliers if r.fix else 0,
+            "fix_x": r.fix.x if r.fix else None, "fix_y": r.fix.y if r.fix else None,
+            "fix_cast_x": r.fix.apparent[0] if r.fix and r.fix.apparent else None,
+            "fix_cast_y": r.fix.apparent[1] if r.fix and r.fix.apparent else None,
             "cov_xx": float(cov[0, 0]), "cov_xy": float(cov[0, 1]), "cov_yy": float(cov[1, 1]),
             "smooth_x": float(smooth[i, 0]), "smooth_y": float(smooth[i, 1]),
             "smooth_cov_xx": float(smooth_cov[i, 0, 0]), "smooth_cov_xy": float(smooth_cov[i, 0, 1]),
