@@ -5,10 +5,11 @@ of the nearest nadir (the ground point below each camera, where raised objects l
 then move each pair's seam, inside a band around the bisector of the two nadirs, onto the path
 where the two frames look most alike (cv2.detail's GraphCutSeamFinder or DpSeamFinder). The cost
 combines the colour difference of the two frames, a term for distance from the bisector, and a
-hard constraint for raised objects. Off-plane evidence is where the two frames disagree in
-colour, or stand clearly above the solved ground. Each blob of it is given whole to the frame
-whose nadir is nearest, so the seam goes around it and the object is sampled from its most
-vertical view.
+hard constraint for raised objects. Off-plane evidence is where neighbouring frames disagree in
+colour (every cell's frame against each neighbour, so an object's outline closes), or stand
+clearly above the solved ground. The evidence is closed, filled and split into objects, and each
+object is given whole to the nearest-nadir frame that covers it before the cuts run, so the
+seams go around it and it is sampled from its most vertical view.
 """
 from __future__ import annotations
 
@@ -51,15 +52,24 @@ class SeamFrame:
 
 @dataclass(frozen=True)
 class SeamOptions:
-    """Band half-width around the nadir bisector (seam-grid px), the colour disagreement above
-    which a pixel counts as off-plane (x the pair's median, and at least `min_diff`), the height
-    above ground (m) that counts as raised, and the weight of the bisector-distance term."""
+    """Band half-width around the nadir bisector where the cut may move (seam-grid px); reach of
+    the raised-object search either side of a cell border (px); the colour disagreement above
+    which a pixel counts as off-plane (x the pair's median, and at least `min_diff`); the height
+    above ground (m) that counts as raised; the weight of the bisector-distance term; the
+    distance-to-edge (px) below which a raised mask is a bridge between two objects; the margin
+    (px) kept between a raised object and a seam; blobs whose convex hull is at most
+    `hull_ratio` times their area are made convex; smaller blobs are ignored."""
 
     band_px: int = 40
+    reach_px: int = 100
     diff_ratio: float = 3.0
     min_diff: float = 30.0
     raised_m: float = 2.0
     nadir_weight: float = 20.0
+    core_px: int = 8
+    blob_margin_px: int = 6
+    hull_ratio: float = 1.5
+    min_blob_px: int = 16
 
 
 def poly_mask(outline: np.ndarray, r0: int, r1: int, c0: int, c1: int, erode: bool = True) -> np.ndarray:
@@ -113,10 +123,94 @@ def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str
     if factory is None:
         return nearest_labels(frames, shape, "centre")
     labels = nearest_labels(frames, shape, "nadir")
+    owners = raised_owners(frames, labels, sample, heights, options)
+    locked = owners >= 0
+    labels[locked] = owners[locked]
     finder = factory()
     for i, j in neighbour_pairs(labels):
-        _refine_pair(labels, frames, i, j, finder, sample, heights, options)
+        _refine_pair(labels, locked, frames, i, j, finder, sample, options)
     return labels
+
+
+def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampler, heights: Optional[Heights],
+                  o: SeamOptions) -> np.ndarray:
+    """Raised objects on the seam grid, each blob given whole to one frame (-1 elsewhere).
+
+    A raised object leans differently in every frame, so where two neighbouring frames disagree in
+    colour there is one (its edges and its lean). Comparing each cell's frame with all its
+    neighbours (along and across the flight lines) closes the outline; the filled blob is then the
+    object as all those frames see it, and goes to the frame whose nadir is nearest (it leans
+    least there) among those that cover all of it."""
+    raised = np.zeros(labels.shape, bool)
+    for i, j in neighbour_pairs(labels):
+        win = _pair_window(labels, i, j, o.reach_px)
+        if win is None:
+            continue
+        cells = labels[win[0]:win[1], win[2]:win[3]]
+        cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & ((cells == i) | (cells == j))
+        if cov.sum() < 16:
+            continue
+        diff = np.linalg.norm(cv2.GaussianBlur(sample(i, *win) - sample(j, *win), (5, 5), 0), axis=2)
+        raised[win[0]:win[1], win[2]:win[3]] |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+        if heights is not None:
+            for k in (i, j):
+                h = heights(k, *win)
+                if h is not None:
+                    raised[win[0]:win[1], win[2]:win[3]] |= cov & (h > o.raised_m)
+    return _blob_owners(frames, labels, raised, o)
+
+
+def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions) -> np.ndarray:
+    """Each raised object (`_objects`, grown by the margin) to one frame: among the frames whose
+    nadir cells it touches and that cover all of it, the one nearest it on average (it leans
+    least there); else the one covering most of it, over its part."""
+    owners = np.full(raised.shape, -1, np.int32)
+    nadirs = np.array([fr.nadir for fr in frames])
+    grow = np.ones((2 * o.blob_margin_px + 1,) * 2, np.uint8)
+    for part, (r0, r1, c0, c1) in _objects(raised, o):
+        blob = cv2.dilate(part, grow) > 0
+        cells = labels[r0:r1, c0:c1][blob]
+        ks = np.unique(cells[cells >= 0])
+        if not len(ks):
+            continue
+        rr, cc = np.nonzero(blob)
+        covers = {k: poly_mask(frames[k].outline, r0, r1, c0, c1) for k in ks}
+        share = {k: covers[k][blob].mean() for k in ks}
+        full = [k for k in ks if share[k] == 1.0]
+        if full:
+            best = min(full, key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
+        else:
+            best = max(ks, key=share.get)
+        owners[r0:r1, c0:c1][blob & covers[best]] = best
+    return owners
+
+
+def _objects(raised: np.ndarray, o: SeamOptions):
+    """Raised objects as (mask, window) pieces: the mask closed and filled, split where thin
+    bridges join two objects (the cores are what lies more than `core_px` inside the mask; each
+    pixel goes to the nearest core of its blob), each piece made convex when that adds little
+    (`_hulls`). Windows carry room for the margin."""
+    from scipy import ndimage
+
+    closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((5, 5), np.uint8))
+    filled = ndimage.binary_fill_holes(closed)
+    dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
+    cores, n = ndimage.label(dist > o.core_px)
+    blobs, _ = ndimage.label(filled)
+    _, (ir, ic) = ndimage.distance_transform_edt(cores == 0, return_indices=True)
+    # each pixel to the nearest core of its own blob; a blob without a core stays whole
+    same = blobs[ir, ic] == blobs
+    pieces = np.where(filled, np.where(same, cores[ir, ic], n + blobs), 0)
+    h, w = raised.shape
+    pad = o.blob_margin_px + 1
+    for c, sl in enumerate(ndimage.find_objects(pieces), start=1):
+        if sl is None:
+            continue
+        r0, r1 = max(0, sl[0].start - pad), min(h, sl[0].stop + pad)
+        c0, c1 = max(0, sl[1].start - pad), min(w, sl[1].stop + pad)
+        part = _hulls(pieces[r0:r1, c0:c1] == c, o.hull_ratio)
+        if part.sum() >= o.min_blob_px:
+            yield part, (r0, r1, c0, c1)
 
 
 def _pair_window(labels: np.ndarray, i: int, j: int, band: int):
@@ -133,8 +227,21 @@ def _pair_window(labels: np.ndarray, i: int, j: int, band: int):
     return (max(0, rr.min() - band), min(h, rr.max() + band + 1), max(0, cc.min() - band), min(w, cc.max() + band + 1))
 
 
-def _refine_pair(labels, frames, i, j, finder, sample: Sampler, heights: Optional[Heights], o: SeamOptions) -> None:
-    """Move the i/j seam within its band onto the cheapest path; raised blobs go whole to the nearer nadir."""
+def _hulls(mask: np.ndarray, ratio: float) -> np.ndarray:
+    """Each blob replaced by its convex hull when that is at most `ratio` times its area: a box
+    building whose outline the disagreement leaves open on the sides along the baseline is closed,
+    while blobs of several objects keep their shape."""
+    out = mask.astype(np.uint8)
+    contours, _ = cv2.findContours(out.copy(), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    for c in contours:
+        hull = cv2.convexHull(c)
+        if cv2.contourArea(hull) <= ratio * max(cv2.contourArea(c), 1.0):
+            cv2.fillConvexPoly(out, hull, 1)
+    return out
+
+
+def _refine_pair(labels, locked, frames, i, j, finder, sample: Sampler, o: SeamOptions) -> None:
+    """Move the i/j seam within its band onto the cheapest path, around the locked raised blobs."""
     win = _pair_window(labels, i, j, o.band_px)
     if win is None:
         return
@@ -144,19 +251,11 @@ def _refine_pair(labels, frames, i, j, finder, sample: Sampler, heights: Optiona
     yy, xx = np.mgrid[r0:r1, c0:c1].astype(np.float32)
     d_i = np.hypot(xx - frames[i].nadir[0], yy - frames[i].nadir[1])
     d_j = np.hypot(xx - frames[j].nadir[0], yy - frames[j].nadir[1])
-    both = ((cur == i) | (cur == j)) & cov_i & cov_j
+    both = ((cur == i) | (cur == j)) & cov_i & cov_j & ~locked[r0:r1, c0:c1]
     free = both & (np.abs(d_i - d_j) < o.band_px)
     if free.sum() < 16:
         return
     img_i, img_j = sample(i, *win), sample(j, *win)
-    diff = np.linalg.norm(cv2.GaussianBlur(img_i - img_j, (5, 5), 0), axis=2)
-    raised = both & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[free]))))
-    if heights is not None:
-        for k in (i, j):
-            h = heights(k, *win)
-            if h is not None:
-                raised |= both & (h > o.raised_m)
-    _lock_raised(cur, raised, free, i, j, d_i, d_j, cov_i, cov_j)
     m_i = (((cur == i) | free) & cov_i).astype(np.uint8) * 255
     m_j = (((cur == j) | free) & cov_j).astype(np.uint8) * 255
     # distance from the bisector as a colour step between the two images: the cut prefers the middle
@@ -168,28 +267,6 @@ def _refine_pair(labels, frames, i, j, finder, sample: Sampler, heights: Optiona
     out_i, out_j = [(m.get() if isinstance(m, cv2.UMat) else m) > 0 for m in (out if out is not None else masks)]
     cur[free & out_i & ~out_j] = i
     cur[free & out_j & ~out_i] = j
-
-
-def _lock_raised(cur, raised, free, i, j, d_i, d_j, cov_i, cov_j) -> None:
-    """Each raised blob touching the band goes whole to the frame of the nearer nadir (that covers
-    all of it), and leaves the free band so the cut must go around it."""
-    from scipy import ndimage
-
-    # disagreement marks a raised object's edges and lean; closing and filling make it one blob
-    closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((5, 5), np.uint8))
-    filled = ndimage.binary_fill_holes(cv2.dilate(closed, np.ones((3, 3), np.uint8)))
-    n, comp = cv2.connectedComponents(filled.astype(np.uint8), connectivity=8)
-    mine = (cur == i) | (cur == j)
-    for c in range(1, n):
-        blob = (comp == c) & mine
-        if not (blob & free).any():
-            continue
-        first, second = (i, j) if d_i[blob].mean() <= d_j[blob].mean() else (j, i)
-        for k, cov in ((first, cov_i if first == i else cov_j), (second, cov_i if second == i else cov_j)):
-            if cov[blob].all():
-                cur[blob] = k
-                free[blob] = False
-                break
 
 
 def seam_factor(cols: int, rows: int, target_px: float = 1.5e6) -> int:

@@ -222,24 +222,28 @@ class SeamCrossing:
 
 
 def seam_crossing(seams_gpkg: str | Path, flight_dir: str | Path, min_ratio: float = 0.2,
-                  margin_m: float = 1.0) -> SeamCrossing:
+                  margin_m: float = 1.0, offset_m: tuple = (0.0, 0.0)) -> SeamCrossing:
     """How many raised objects a seam spoils in the written mosaic. Each frame region shows a
     building as that frame saw it (`building_appearance`); the building is clean when exactly one
     region shows it and no seam of that region cuts its appearance. A seam through the leaning
     roof or walls, or a second frame showing part of the building (doubled), counts as crossed.
     Appearances are shrunk by `margin_m` (a seam grazing a wall or the mosaic's absolute offset
-    does not count). `footprint_crossed` is the share a seam through the ground footprint gives."""
+    does not count). `offset_m` (east, north) is where the mosaic shows the scene against the
+    truth (raster_accuracy's mean offset): the buildings are moved by it, so seams are judged
+    against the content they run through, not the georeferencing error. `footprint_crossed` is
+    the share a seam through the ground footprint gives."""
     import geopandas as gpd
 
     truth = Truth.load(flight_dir)
     flying = float(np.median([f.centre[2] for f in truth.frames])) - truth.takeoff_elevation
     blds = gpd.read_file(Path(flight_dir) / "truth" / "buildings.gpkg")
     tall = blds[blds["height"] >= min_ratio * flying]
+    dx, dy = offset_m
     lines, coverage = seam_lines(seams_gpkg, with_coverage=True)
     regions, _ = _regions(seams_gpkg)
     borders = [(name, poly, lines.intersection(poly.boundary.buffer(1e-6))) for name, poly in regions]
     raised = crossed = footprint = 0
-    for foot, base, height in zip(tall.geometry, tall["base"], tall["height"]):
+    for foot, base, height in zip(tall.geometry.translate(dx, dy), tall["base"], tall["height"]):
         if not coverage.contains(foot):
             continue
         raised += 1
@@ -248,7 +252,8 @@ def seam_crossing(seams_gpkg: str | Path, flight_dir: str | Path, min_ratio: flo
         for name, poly, border in borders:
             if not poly.intersects(foot.buffer(3 * height)):
                 continue
-            app = building_appearance(foot, float(base), float(height), truth.frame(name).centre).buffer(-margin_m)
+            cx, cy, cz = truth.frame(name).centre
+            app = building_appearance(foot, float(base), float(height), (cx + dx, cy + dy, cz)).buffer(-margin_m)
             if poly.intersection(app).area > 0.25:
                 shown += 1
                 cut |= border.intersects(app)
