@@ -1,6 +1,7 @@
 """Seams and blending on a simulated town (buildings up to 25 % of the 80 m flying height), measured on
 the written raster: share of raised objects a seam cuts or doubles as the frames see them (leaning
-roof and walls; `footpr.`: the share a seam through the ground footprint gives), the colour step
+roof and walls), the buildings moved by the mosaic's mean offset against the truth (`raw`: not
+moved, so the georeferencing error counts too; `footpr.`: a seam through the ground footprint), the colour step
 across seams against its floor at non-seam positions (evaluate.seam_colour_difference),
 photometric unevenness and relative error against the truth orthophoto, compositing time; and peak memory as the survey grows.
 
@@ -34,10 +35,12 @@ r = build_orthomosaic(MosaicConfig(images=fl + "/images", output=out, camera_fil
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 res = {"placed": r.placed, "compositing_s": r.timings["compositing"], "peak_mb": peak}
 if len(sys.argv) < 7:
-    c = seam_crossing(r.seams, fl)
     acc = raster_accuracy(out, fl + "/truth/orthophoto.tif")
+    raw = seam_crossing(r.seams, fl)
+    c = seam_crossing(r.seams, fl, offset_m=(acc.mean_dx_m, acc.mean_dy_m))
     step = seam_colour_difference(out, r.seams)
     res.update(raised=c.raised, crossed=c.crossed, footprint=c.footprint_crossed, colour=step.seam, floor=step.control,
+               raw_raised=raw.raised, raw_crossed=raw.crossed,
                relative_m=acc.relative_rmse_m, absolute_m=acc.absolute_rmse_m,
                uneven=photometric_unevenness(out, fl + "/truth/orthophoto.tif"))
 print(json.dumps(res))
@@ -91,6 +94,7 @@ def main() -> None:
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench"))
     ap.add_argument("--scale", nargs="*", type=int, help="frame counts for the memory table")
     ap.add_argument("--png", help="write the before/after picture here")
+    ap.add_argument("--seed", type=int, default=TOWN["seed"], help="town seed (the README figures: 3)")
     a = ap.parse_args()
     cache = Path(a.cache)
     cache.mkdir(parents=True, exist_ok=True)
@@ -106,8 +110,9 @@ def main() -> None:
                 print(f"{r['placed']:>6} {seams + '+' + blend:>20} {r['compositing_s']:>13.1f} {r['peak_mb']:>8.0f}",
                       flush=True)
         return
-    d = flight(cache, 3, 10, "_seams_town", **TOWN)
-    print(f"{'seams':>9} {'blend':>9} {'gains':>8} {'raised':>6} {'crossed':>7} {'share':>6} {'footpr.':>7} "
+    town = {**TOWN, "seed": a.seed}
+    d = flight(cache, 3, 10, "_seams_town" + ("" if a.seed == TOWN["seed"] else f"_{a.seed}"), **town)
+    print(f"{'seams':>9} {'blend':>9} {'gains':>8} {'raised':>6} {'crossed':>7} {'share':>6} {'raw':>5} {'footpr.':>7} "
           f"{'step':>5} {'floor':>5} {'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13}")
     for seams, blend, gains in METHODS:
         r = _child(RUN, str(d), str(d / f"seams_{seams}_{blend}_{gains}.tif"), seams, blend, gains)
@@ -115,7 +120,8 @@ def main() -> None:
             print(f"{seams:>9} {blend:>9} {gains:>8} failed: {r['error']}")
             continue
         print(f"{seams:>9} {blend:>9} {gains:>8} {r['raised']:>6} {r['crossed']:>7} "
-              f"{r['crossed'] / max(1, r['raised']):>6.2f} {r['footprint'] / max(1, r['raised']):>7.2f} "
+              f"{r['crossed'] / max(1, r['raised']):>6.2f} {r['raw_crossed'] / max(1, r['raw_raised']):>5.2f} "
+              f"{r['footprint'] / max(1, r['raised']):>7.2f} "
               f"{r['colour']:>5.1f} {r['floor']:>5.1f} {r['uneven']:>8.1f} "
               f"{r['relative_m']:>6.3f} {r['absolute_m']:>6.2f} {r['compositing_s']:>13.1f}", flush=True)
     if a.png:

@@ -10,6 +10,7 @@ from shapely.geometry import LineString, box
 
 from uavmosaic.core import simulation as sim
 from uavmosaic.core.errors import InputError
+from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
@@ -37,8 +38,12 @@ def runs(town, tmp_path_factory):
     out = tmp_path_factory.mktemp("town_out")
     res = {"voronoi": _run(town, out, "voronoi", "feather", "frame"),
            "graphcut": _run(town, out, "graphcut", "multiband", "channels", dsm=str(out / "dsm.tif"))}
-    return {k: (r, seam_crossing(r.seams, town.out_dir), seam_colour_difference(r.output, r.seams),
-                photometric_unevenness(r.output, town.orthophoto)) for k, r in res.items()}
+    out = {}
+    for k, r in res.items():
+        acc = raster_accuracy(r.output, town.orthophoto)  # seams judged against the content, not the GPS offset
+        out[k] = (r, seam_crossing(r.seams, town.out_dir, offset_m=(acc.mean_dx_m, acc.mean_dy_m)),
+                  seam_colour_difference(r.output, r.seams), photometric_unevenness(r.output, town.orthophoto))
+    return out
 
 
 def test_graphcut_seams_cross_fewer_raised_objects(runs):
@@ -47,17 +52,20 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     assert old.raised >= 5, "the town must hold raised objects inside the mosaic"
     assert new.raised == old.raised
     assert new.share < old.share
-    assert new.share <= 0.6  # see test_crossing_sees_a_seam_through_the_leaning_roof; issue target: 5 %
+    # measured 5 / 11 (voronoi 7 / 11); issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
+    assert new.share <= 0.5
 
 
 def test_seam_colour_step_is_measured_against_its_floor(runs):
     """The colour step across seams (signed, averaged along the seam so texture cancels) and the
-    same measure inside the regions. Measured on Debian: voronoi + feather 5.7 (floor 5.8), graph
-    cut + multiband + channels 7.9; graph-cut seams follow roof edges, whose contrast the step then
-    picks up. The issue's 50 % reduction is not reached; bench/seams.py prints the figures."""
-    for k in ("voronoi", "graphcut"):
-        step = runs[k][2]
-        assert step.control > 0 and step.seam > 0
+    same measure inside the regions. Measured on Debian: voronoi + feather 6.2 (floor 5.8), graph
+    cut + multiband + channels 6.1 (floor 4.6): the seams that go around buildings run over ground
+    and are no more visible than voronoi's. The issue's 50 % reduction is not reached (voronoi's
+    seams already sit near the texture floor); bench/seams.py prints the figures."""
+    old, new = runs["voronoi"][2], runs["graphcut"][2]
+    assert old.control > 0 and new.control > 0
+    assert new.seam <= 1.15 * old.seam
+    assert new.seam <= 7.5
 
 
 def _one_building_flight(town, tmp_path):
