@@ -52,14 +52,15 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     assert old.raised >= 5, "the town must hold raised objects inside the mosaic"
     assert new.raised == old.raised
     assert new.share < old.share
-    # measured 5 / 11 (voronoi 7 / 11); issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
-    assert new.share <= 0.5
+    # measured 1 / 11 on Debian, 3 / 11 on PyPI (voronoi 7 / 11; the previous seams 2 / 11 on Debian);
+    # issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
+    assert new.share <= 0.3
 
 
 def test_seam_colour_step_is_measured_against_its_floor(runs):
     """The colour step across seams (signed, averaged along the seam so texture cancels) and the
     same measure inside the regions. Measured on Debian: voronoi + feather 6.2 (floor 5.8), graph
-    cut + multiband + channels 6.1 (floor 4.6): the seams that go around buildings run over ground
+    cut + multiband + channels 6.6 (floor 5.3): the seams that go around buildings run over ground
     and are no more visible than voronoi's. The issue's 50 % reduction is not reached (voronoi's
     seams already sit near the texture floor); bench/seams.py prints the figures."""
     old, new = runs["voronoi"][2], runs["graphcut"][2]

@@ -238,7 +238,7 @@ def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, pho
         yy, xx = np.mgrid[r0:r1, c0:c1]
         return relief[id(sp.heights)].at(low.x0 + (xx + 0.5) * low.gsd, low.y0 - (yy + 0.5) * low.gsd)
 
-    return seam_grid(sg.frames, (low.rows, low.cols), method, sample, heights, options)
+    return seam_grid(sg.frames, (low.rows, low.cols), method, sample, heights, options, low.gsd)
 
 
 def _factor(camera: Camera, phot: Photometry, k: int, mu: np.ndarray, mv: np.ndarray) -> np.ndarray:

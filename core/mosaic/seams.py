@@ -53,21 +53,21 @@ class SeamFrame:
 @dataclass(frozen=True)
 class SeamOptions:
     """Band half-width around the nadir bisector where the cut may move (seam-grid px); reach of
-    the raised-object search either side of a cell border (px); the colour disagreement above
+    the raised-object search either side of a cell border (m); the colour disagreement above
     which a pixel counts as off-plane (x the pair's median, and at least `min_diff`); the height
     above ground (m) that counts as raised; the weight of the bisector-distance term; the
-    distance-to-edge (px) below which a raised mask is a bridge between two objects; the margin
-    (px) kept between a raised object and a seam; blobs whose convex hull is at most
+    distance-to-edge (m) below which a raised mask is a bridge between two objects; the margin
+    (m) kept between a raised object and a seam; blobs whose convex hull is at most
     `hull_ratio` times their area are made convex; smaller blobs are ignored."""
 
     band_px: int = 40
-    reach_px: int = 100
+    reach_m: float = 25.0
     diff_ratio: float = 3.0
     min_diff: float = 30.0
     raised_m: float = 2.0
     nadir_weight: float = 20.0
-    core_px: int = 8
-    blob_margin_px: int = 6
+    core_m: float = 2.0
+    blob_margin_m: float = 1.5
     hull_ratio: float = 1.5
     min_blob_px: int = 16
 
@@ -117,13 +117,15 @@ def neighbour_pairs(labels: np.ndarray) -> List[Tuple[int, int]]:
 
 
 def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str, sample: Sampler,
-                heights: Optional[Heights] = None, options: SeamOptions = SeamOptions()) -> np.ndarray:
-    """Owner frame of every seam-grid pixel (-1 = none) by `method` (SEAM_METHODS)."""
+                heights: Optional[Heights] = None, options: SeamOptions = SeamOptions(),
+                cell_m: float = 0.25) -> np.ndarray:
+    """Owner frame of every seam-grid pixel (-1 = none) by `method` (SEAM_METHODS); `cell_m` is the
+    seam-grid cell size, which turns the options' metres into pixels."""
     factory = SEAM_METHODS.get(method)
     if factory is None:
         return nearest_labels(frames, shape, "centre")
     labels = nearest_labels(frames, shape, "nadir")
-    owners = raised_owners(frames, labels, sample, heights, options)
+    owners = raised_owners(frames, labels, sample, heights, options, cell_m)
     locked = owners >= 0
     labels[locked] = owners[locked]
     finder = factory()
@@ -133,7 +135,7 @@ def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str
 
 
 def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampler, heights: Optional[Heights],
-                  o: SeamOptions) -> np.ndarray:
+                  o: SeamOptions, cell_m: float = 0.25) -> np.ndarray:
     """Raised objects on the seam grid, each blob given whole to one frame (-1 elsewhere).
 
     A raised object leans differently in every frame, so where two neighbouring frames disagree in
@@ -143,7 +145,7 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
     least there) among those that cover all of it."""
     raised = np.zeros(labels.shape, bool)
     for i, j in neighbour_pairs(labels):
-        win = _pair_window(labels, i, j, o.reach_px)
+        win = _pair_window(labels, i, j, _px(o.reach_m, cell_m))
         if win is None:
             continue
         cells = labels[win[0]:win[1], win[2]:win[3]]
@@ -157,17 +159,19 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
                 h = heights(k, *win)
                 if h is not None:
                     raised[win[0]:win[1], win[2]:win[3]] |= cov & (h > o.raised_m)
-    return _blob_owners(frames, labels, raised, o)
+    return _blob_owners(frames, labels, raised, o, cell_m)
 
 
-def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions) -> np.ndarray:
+def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions,
+                 cell_m: float) -> np.ndarray:
     """Each raised object (`_objects`, grown by the margin) to one frame: among the frames whose
     nadir cells it touches and that cover all of it, the one nearest it on average (it leans
     least there); else the one covering most of it, over its part."""
     owners = np.full(raised.shape, -1, np.int32)
     nadirs = np.array([fr.nadir for fr in frames])
-    grow = np.ones((2 * o.blob_margin_px + 1,) * 2, np.uint8)
-    for part, (r0, r1, c0, c1) in _objects(raised, o):
+    margin = _px(o.blob_margin_m, cell_m)
+    grow = np.ones((2 * margin + 1,) * 2, np.uint8)
+    for part, (r0, r1, c0, c1) in _objects(raised, o, _px(o.core_m, cell_m), margin):
         blob = cv2.dilate(part, grow) > 0
         cells = labels[r0:r1, c0:c1][blob]
         ks = np.unique(cells[cells >= 0])
@@ -185,7 +189,12 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
     return owners
 
 
-def _objects(raised: np.ndarray, o: SeamOptions):
+def _px(metres: float, cell_m: float) -> int:
+    """Seam-grid pixels (at least one) of a length in metres."""
+    return max(1, int(round(metres / cell_m)))
+
+
+def _objects(raised: np.ndarray, o: SeamOptions, core_px: int, margin_px: int):
     """Raised objects as (mask, window) pieces: the mask closed and filled, split where thin
     bridges join two objects (the cores are what lies more than `core_px` inside the mask; each
     pixel goes to the nearest core of its blob), each piece made convex when that adds little
@@ -195,14 +204,14 @@ def _objects(raised: np.ndarray, o: SeamOptions):
     closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((5, 5), np.uint8))
     filled = ndimage.binary_fill_holes(closed)
     dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
-    cores, n = ndimage.label(dist > o.core_px)
+    cores, n = ndimage.label(dist > core_px)
     blobs, _ = ndimage.label(filled)
     _, (ir, ic) = ndimage.distance_transform_edt(cores == 0, return_indices=True)
     # each pixel to the nearest core of its own blob; a blob without a core stays whole
     same = blobs[ir, ic] == blobs
     pieces = np.where(filled, np.where(same, cores[ir, ic], n + blobs), 0)
     h, w = raised.shape
-    pad = o.blob_margin_px + 1
+    pad = margin_px + 1
     for c, sl in enumerate(ndimage.find_objects(pieces), start=1):
         if sl is None:
             continue
