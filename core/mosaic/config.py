@@ -120,7 +120,8 @@ class MosaicConfig:
         (held to RANSAC_PX again if self-calibration falls back):
         the similarity fit of raw pixels leaves the unmodelled distortion at the frame edges, where the
         overlap of side lines lies (k1 = -0.12 lost 35 of 94 cross-line pairs at 3 px), and the bundle
-        adjustment's lens then accounts for it (OpenSfM verifies within 0.6 % of the image width)."""
+        adjustment's lens then accounts for it (OpenSfM verifies against a fundamental matrix within
+        0.4 % of the image width: 6 px at 1600)."""
         loose = UNKNOWN_LENS_RANSAC if self.solves_lens else 1.0
         return MatchConfig(self.model, self.neighbours, self.ratio, self.ransac_px * loose, self.disparity_px,
                            method=self.method)
