@@ -10,7 +10,9 @@ What the tracker gets is what a user has, not the simulator's truth:
     orthophoto 2x coarser, blurred, season/colour/contrast shift, shifted by a georeferencing error drawn per
     seed from N(0, 2 m) per axis, or --shift);
   - the XMP pitch/roll carry 1 degree of error (SimulationConfig.attitude_sigma_deg, the default);
-  - the DEM that scales the odometry is the SRTM 2x coarser with an offset and noise (core.simulation.dem).
+  - the DEM that scales the odometry is the SRTM 2x coarser with an offset and noise (core.simulation.dem);
+  - the start position (the GNSS fix before GPS is lost) is off the truth by an error drawn per seed from
+    N(0, 2 m) per axis, the accuracy the tracker is told (KalmanConfig.start_sigma, START_ACCURACY).
 Each case reports VO only, with fixes, and (where outlines exist) with fixes plus shapes, and the share of
 frames whose 95 % error ellipse holds the truth (calibrated: 90-98 %), and the errors of the track and of the
 fixes in the map's frame (against the truth moved by the map's shift: what the tracker adds to the map's error).
@@ -89,6 +91,20 @@ def map_shift(seed: int, fixed=None) -> tuple:
     if fixed is not None:
         return tuple(float(v) for v in fixed)
     return tuple(float(v) for v in np.random.default_rng([seed, 18]).normal(0.0, MAP_SIGMA_M, 2))
+
+
+def start_position(flight: Path, truth, seed: int) -> dict:
+    """The start the tracker is given: the first frame's true position off by an error drawn for the seed from
+    N(0, KalmanConfig.start_sigma) per axis (a consumer drone's GNSS fix), as start_lat/start_lon."""
+    from uavmosaic.core.geo import to_lonlat
+    from uavmosaic.core.navigation.kalman import KalmanConfig
+
+    sigma = KalmanConfig().start_sigma
+    err = np.random.default_rng([seed, 181]).normal(0.0, sigma, 2)
+    x, y = np.array(truth.frames[0].centre[:2]) + err
+    lon, lat = to_lonlat(truth.crs, x, y)
+    print(f"[{flight.name}] start given {err[0]:+.2f}, {err[1]:+.2f} m off the truth (sigma {sigma:.1f} m per axis)")
+    return dict(start_lat=float(lat), start_lon=float(lon))
 
 
 def honest_inputs(flight: Path, source: Path, shift_m, coarsen: float = 2.0, seed: int = 0):
@@ -224,7 +240,8 @@ def case_high(work: Path, fixed_shift=None) -> None:
     print(f"[high] reference shifted by ({shift[0]:+.2f}, {shift[1]:+.2f}) m = {np.hypot(*shift):.2f} m")
     reference, dem = honest_inputs(flight, flight / "truth" / "orthophoto.tif", shift)
     common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
-                  altitude_csv=str(baro), dem=dem, truth_file=str(flight / "truth" / "poses.json"))
+                  altitude_csv=str(baro), dem=dem, truth_file=str(flight / "truth" / "poses.json"),
+                  **start_position(flight, truth, 11))
     vo = run("high VO only", output=str(work / "high_vo.gpkg"), **common)
     ref = run("high with fixes", output=str(work / "high_ref.gpkg"), reference=reference,
               reference_feature=reference_feature(), keypoint_budget=5000, flight_plan=str(plan),
@@ -262,7 +279,7 @@ def low_seed(work: Path, seed: int, fixed_shift=None) -> dict:
     print(f"[{label}] reference shifted by ({shift[0]:+.2f}, {shift[1]:+.2f}) m = {np.hypot(*shift):.2f} m")
     reference, dem = honest_inputs(flight, flight / "truth" / "orthophoto.tif", shift, seed=seed - 12)
     common = dict(images_dir=str(flight / "images"), camera_file=str(flight / "truth" / "camera.json"),
-                  dem=dem, truth_file=str(flight / "truth" / "poses.json"))
+                  dem=dem, truth_file=str(flight / "truth" / "poses.json"), **start_position(flight, truth, seed))
     vo = run(f"{label} VO only", output=str(work / f"{name}_vo.gpkg"), **common)
     ref = run(f"{label} with fixes", output=str(work / f"{name}_ref.gpkg"), reference=reference,
               reference_feature=reference_feature(), cache_dir=str(work), **common)

@@ -334,12 +334,14 @@ def test_track_config_from_parameters(qgis_app, flight, tmp_path):
     alg = QgsApplication.processingRegistry().createAlgorithmById("uavmosaic:track_flight")
     assert alg is not None and alg.groupId() == "navigation"
     params = {"INPUT": flight.images_dir, "CAMERA": flight.camera_json, "START": "-0.14,50.83 [EPSG:4326]",
-              "START_HEADING": 90.0, "HEADING_SOURCE": 2, "REFERENCE": flight.orthophoto, "FIX_METHOD": 1,
+              "START_HEADING": 90.0, "START_ACCURACY": 0.5, "HEADING_SOURCE": 2, "REFERENCE": flight.orthophoto, "FIX_METHOD": 1,
               "REGISTER_EVERY": 0, "BEST_K": 200, "OUTPUT": str(tmp_path / "t.gpkg")}
     cfg = alg.track_config(params, QgsProcessingContext())
     assert cfg.images_dir == flight.images_dir and cfg.camera_file == flight.camera_json
     assert abs(cfg.start_lat - 50.83) < 1e-9 and abs(cfg.start_lon + 0.14) < 1e-9 and cfg.start_heading == 90.0
     assert cfg.heading_source == "image" and cfg.fix_method == "eq11" and cfg.register_every == 0
+    assert cfg.kalman.start_sigma == 0.5
+    assert alg.track_config({**params, "START_ACCURACY": None}, QgsProcessingContext()).kalman.start_sigma == 2.0
     assert cfg.reference == flight.orthophoto and cfg.dem is None and cfg.altitude_csv is None
     assert cfg.odometry.best_k == 200 and cfg.odometry.feature == "orb" and cfg.odometry.max_distance is None
     assert cfg.output == str(tmp_path / "t.gpkg") and cfg.reference_feature == "sift"

@@ -43,7 +43,8 @@ class KalmanConfig:
 
     accel_sigma: float = 0.5  # m / frame^2, how fast the velocity may change besides turning with the heading
     accel_fraction: float = 0.06  # ... and at least this fraction of the frame's step: faster flights wander more
-    start_sigma: float = 5.0  # m, uncertainty of the start position
+    start_sigma: float = 2.0  # m, one-sigma per axis of the start position: a consumer drone's GNSS fix (DJI
+    # +-1.5 m, u-blox M8 2.5 m CEP = 2.1 m per axis) before GPS is lost; the only measure of the map's shift
     gate_chi2: float = CHI2_2DOF_999
     bias_length_m: float = 1000.0  # correlation length (m flown) of the resections' DEM-biased attitude
 

@@ -24,6 +24,7 @@ from qgis.core import (
 )
 
 from ...core.navigation import tracking
+from ...core.navigation.kalman import KalmanConfig
 from ...core.navigation.odometry import MOTION_MODELS, OdometryConfig
 from ...core.navigation.refmap import FIX_METHODS
 from ...core.navigation.tracking import HEADING_SOURCES, TrackConfig
@@ -51,6 +52,7 @@ class TrackFlight(UavAlgorithm):
     OUTPUT_STYLES = {"TRACK": "flight_track.qml", "FRAMES": "flight_frames.qml"}
     INPUT, OUTPUT, CAMERA, HFOV = "INPUT", "OUTPUT", "CAMERA", "HFOV"
     START, START_HEADING, HEADING_SOURCE = "START", "START_HEADING", "HEADING_SOURCE"
+    START_ACCURACY = "START_ACCURACY"
     ALTITUDE_CSV, DEM, REFERENCE, FLIGHT_PLAN = "ALTITUDE_CSV", "DEM", "REFERENCE", "FLIGHT_PLAN"
     REF_FEATURE, KEYPOINT_BUDGET, FIX_METHOD = "REF_FEATURE", "KEYPOINT_BUDGET", "FIX_METHOD"
     FIX_EVERY, REGISTER_EVERY, VO_FEATURE = "FIX_EVERY", "REGISTER_EVERY", "VO_FEATURE"
@@ -70,6 +72,10 @@ class TrackFlight(UavAlgorithm):
         "focal length is used.",
         "HFOV": "Horizontal field of view in degrees, used when no camera file is given (0 = from EXIF).",
         "START": "Known start position; empty = the first photo's EXIF GPS.",
+        "START_ACCURACY": "Horizontal error of the start position, one sigma per axis in metres: the GNSS fix "
+        "before GPS was lost (a consumer drone's GNSS: 1.5-2 m; RTK: 0.05) or of the position given. It is the "
+        "only measure of the reference map's own georeferencing error, so it bounds how much of that error "
+        "the track keeps.",
         "START_HEADING": "Heading of the first photo's top, degrees clockwise from north (-1 = XMP yaw, else north).",
         "HEADING_SOURCE": "Heading per frame: auto (XMP/IMU yaw when every photo has it, else image rotation), "
         "xmp, or image (integrated frame-to-frame rotation, reset by reference fixes).",
@@ -131,6 +137,8 @@ class TrackFlight(UavAlgorithm):
         add(QgsProcessingParameterFile(self.CAMERA, self.tr("Camera model (JSON)"), extension="json", optional=True))
         add(self._number(self.HFOV, "Horizontal field of view (degrees)", 0.0, 0.0, 179.0))
         add(QgsProcessingParameterPoint(self.START, self.tr("Start position"), optional=True))
+        add(self._number(self.START_ACCURACY, "Start position accuracy (m)", KalmanConfig().start_sigma, 0.01,
+                         10000.0))
         add(self._number(self.START_HEADING, "Start heading (degrees)", -1.0, -1.0, 360.0))
         add(enum(self.HEADING_SOURCE, tr("Heading source"), list(HEADING_SOURCES), defaultValue=0))
         add(QgsProcessingParameterFile(self.ALTITUDE_CSV, tr("Barometric altitude CSV"), extension="csv",
@@ -227,7 +235,8 @@ class TrackFlight(UavAlgorithm):
             outlines=self._vector_file(parameters, self.OUTLINES, context,
                                        self.tr("The building outlines must be a vector file, not a {} layer")),
             use_shapes=self.parameterAsBoolean(parameters, self.USE_SHAPES, context),
-            odometry=odometry)
+            odometry=odometry,
+            kalman=KalmanConfig(start_sigma=self.parameterAsDouble(parameters, self.START_ACCURACY, context)))
 
     def processAlgorithm(self, parameters: Dict[str, Any], context: QgsProcessingContext,  # noqa: N802
                          feedback: QgsProcessingFeedback) -> Dict[str, Any]:
