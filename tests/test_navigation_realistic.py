@@ -16,6 +16,8 @@ from uavmosaic.core.simulation.reference import ReferenceLook, independent_refer
 
 REF_FEATURE = "akaze" if "akaze" in FEATURES.available() else "sift"
 SHIFT = (2.0, -1.5)  # metres east, north: the reference layer's own georeferencing error
+TRUTH_BOUND = 3.5  # m, mean error against the truth (filtered and smoothed): the shift + 1 m
+OWN_BOUND = 1.5  # m, mean error in the map's frame
 FLIGHT = dict(width=480, height=360, altitude=120.0, waypoints=((-120.0, -80.0), (120.0, -80.0), (120.0, 80.0)),
               frame_spacing_m=20.0, buildings=6, water=False, gcp_targets=0, seed=5, attitude_sigma_deg=1.0)
 
@@ -78,21 +80,28 @@ def test_noisy_xmp_tilt_is_shrunk_towards_the_mean():
     assert attitude_estimates(metas, None)[0][0] == (0.0, 0.0)
 
 
+def _own_error(frames, shift=SHIFT) -> float:
+    """Mean distance (m) of the filtered track to the truth moved by the reference's shift (the map's frame)."""
+    return float(np.hypot(frames["x"] - frames["true_x"] - shift[0], frames["y"] - frames["true_y"] - shift[1]).mean())
+
+
 def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(case, tmp_path):
     import geopandas as gpd
 
     flight = case[0]
     result = _run(case, tmp_path / "real.gpkg")
-    filtered, vo = result.stats["filtered"], result.stats["vo_only"]
-    assert result.fixes >= 0.8 * flight.frames
-    # only the start's GPS (5 m) measures the reference's own shift, so against the truth most of its 2.5 m stays:
-    # 2.92 m PyPI, 2.64 m Debian (2.79 and 2.40 before issue 18's second round)
-    assert filtered.mean < np.hypot(*SHIFT) + 1.0 and filtered.max < 6.0 and filtered.mean < 0.6 * vo.mean, (filtered,
-                                                                                                             vo)
+    filtered, smoothed, vo = result.stats["filtered"], result.stats["smoothed"], result.stats["vo_only"]
     frames = gpd.read_file(result.output, layer="frames")
-    # in the map's frame (the truth moved by the shift): what the tracker adds, 1.25 m PyPI, 1.49 m Debian
-    own = np.hypot(frames["x"] - frames["true_x"] - SHIFT[0], frames["y"] - frames["true_y"] - SHIFT[1])
-    assert own.mean() < 2.0 and own.mean() < 0.35 * vo.mean, own.mean()
+    own = _own_error(frames)
+    print(f"against the truth: filtered {filtered.mean:.2f} m, smoothed {smoothed.mean:.2f} m, VO only {vo.mean:.2f} m;"
+          f" in the map's frame {own:.2f} m")
+    assert result.fixes >= 0.8 * flight.frames
+    # the start's GPS (START_ACCURACY 2 m; the simulator's EXIF GPS is off by 1.5 m + a 1 m bias) is the only measure
+    # of the reference's own 2.5 m shift, so against the truth part of it stays: TRUTH_BOUND
+    assert filtered.mean < TRUTH_BOUND and smoothed.mean < TRUTH_BOUND and filtered.max < 6.0, (filtered, smoothed)
+    assert filtered.mean < 0.6 * vo.mean, (filtered, vo)
+    # in the map's frame (the truth moved by the shift): what the tracker adds, OWN_BOUND
+    assert own < OWN_BOUND and own < 0.35 * vo.mean, own
     fixed = frames["fix_used"] == 1
     fix_err = np.hypot(frames["fix_x"] - frames["true_x"] - SHIFT[0], frames["fix_y"] - frames["true_y"] - SHIFT[1])
     assert fixed.sum() == result.fixes and fix_err[fixed].mean() < 3.0, fix_err[fixed].mean()
@@ -100,5 +109,10 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
     cov = np.stack([np.stack([frames["cov_xx"], frames["cov_xy"]], 1), np.stack([frames["cov_xy"], frames["cov_yy"]],
                                                                                  1)], 1)
     nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(cov), e)
+    print(f"95 % ellipses hold the truth in {100 * np.mean(nees <= 5.991):.0f} % of frames, mean NEES {nees.mean():.2f}")
     assert np.all(np.isclose(np.sqrt(np.linalg.eigvalsh(cov).max(axis=1)), frames["sigma_m"]))
-    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees  # 100 %; NEES 1.98 PyPI, 1.86 Debian
+    assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees
+    # the bound is tight enough to see a track 1.5 m off: moved east by that much, the same output fails it
+    moved = _own_error(frames.assign(x=frames["x"] + 1.5))
+    print(f"moved 1.5 m east: {moved:.2f} m in the map's frame")
+    assert moved > OWN_BOUND, moved
