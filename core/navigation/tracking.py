@@ -1,7 +1,7 @@
 """GPS-denied flight tracking: visual odometry + reference-map fixes + Kalman filter, written as GeoPackage.
 
-The stages (attitude, odometry, refmap, kalman, shapefix; flightlog for the altitude and truth files) are
-composed here in one visible loop:
+The stages (attitude, odometry, refmap, kalman, shapefix; flightlog for the altitude and truth files, trackout for
+the layers written) are composed here in one visible loop:
 frame features -> motion -> metres through h = a - e -> Kalman prediction -> (every few frames)
 reference fix -> gated Kalman position update (and the altitude offset from the fix's height).
 The filter (core.navigation.kalman) keeps each frame's tilt error apart from the smooth path, and the

@@ -72,7 +72,6 @@ def error_stats(est: np.ndarray, truth: np.ndarray, distance: float) -> Optional
                       float(e[-1]))
 
 
-
 @dataclass
 class FrameRow:
     """What the loop records for one frame."""
