@@ -109,7 +109,8 @@ def test_fixes_bound_the_drift_with_an_independent_reference_and_noisy_attitude(
     cov = np.stack([np.stack([frames["cov_xx"], frames["cov_xy"]], 1), np.stack([frames["cov_xy"], frames["cov_yy"]],
                                                                                  1)], 1)
     nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(cov), e)
-    print(f"95 % ellipses hold the truth in {100 * np.mean(nees <= 5.991):.0f} % of frames, mean NEES {nees.mean():.2f}")
+    print(f"95 % ellipses hold the truth in {100 * np.mean(nees <= 5.991):.0f} % of frames, "
+          f"mean NEES {nees.mean():.2f}")
     assert np.all(np.isclose(np.sqrt(np.linalg.eigvalsh(cov).max(axis=1)), frames["sigma_m"]))
     assert np.mean(nees <= 5.991) >= 0.85 and 0.5 < nees.mean() < 4.0, nees
     # the bound is tight enough to see a track 1.5 m off: moved east by that much, the same output fails it

@@ -238,7 +238,9 @@ def test_reference_fixes_bound_the_error(flight, cache, tmp_path):
                                   reference_feature=REF_FEATURE, keypoint_budget=3000, cache_dir=cache))
     assert result.fixes >= 0.8 * flight.frames
     filtered = result.stats["filtered"]
-    assert filtered.mean < 1.5 and filtered.max < 4.0, filtered
+    # the reference is exact here but the tracker is told it may be off by 2 m, as the start's EXIF GPS (START_ACCURACY
+    # 2 m): part of that GPS's error stays in the track, 1.68 m PyPI, 1.53 m Debian (1.5 m bound while told 5 m)
+    assert filtered.mean < 2.0 and filtered.max < 4.0, filtered
     assert filtered.mean < result.stats["vo_only"].mean
     frames = gpd.read_file(result.output, layer="frames")
     assert frames["fix_used"].sum() == result.fixes and (frames["sigma_m"] < 5.0).all()
@@ -334,8 +336,8 @@ def test_track_config_from_parameters(qgis_app, flight, tmp_path):
     alg = QgsApplication.processingRegistry().createAlgorithmById("uavmosaic:track_flight")
     assert alg is not None and alg.groupId() == "navigation"
     params = {"INPUT": flight.images_dir, "CAMERA": flight.camera_json, "START": "-0.14,50.83 [EPSG:4326]",
-              "START_HEADING": 90.0, "START_ACCURACY": 0.5, "HEADING_SOURCE": 2, "REFERENCE": flight.orthophoto, "FIX_METHOD": 1,
-              "REGISTER_EVERY": 0, "BEST_K": 200, "OUTPUT": str(tmp_path / "t.gpkg")}
+              "START_HEADING": 90.0, "START_ACCURACY": 0.5, "HEADING_SOURCE": 2, "REFERENCE": flight.orthophoto,
+              "FIX_METHOD": 1, "REGISTER_EVERY": 0, "BEST_K": 200, "OUTPUT": str(tmp_path / "t.gpkg")}
     cfg = alg.track_config(params, QgsProcessingContext())
     assert cfg.images_dir == flight.images_dir and cfg.camera_file == flight.camera_json
     assert abs(cfg.start_lat - 50.83) < 1e-9 and abs(cfg.start_lon + 0.14) < 1e-9 and cfg.start_heading == 90.0

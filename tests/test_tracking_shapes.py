@@ -10,11 +10,13 @@ from rasterio.transform import from_origin
 from uavmosaic.core import simulation as sim
 from uavmosaic.core.errors import InputError
 from uavmosaic.core.geo import from_lonlat, to_lonlat, utm_crs
+from uavmosaic.core.navigation.kalman import KalmanConfig
 from uavmosaic.core.navigation.tracking import TrackConfig, track_flight
 from uavmosaic.core.registry import FEATURES
 
 REF_FEATURE = "akaze" if "akaze" in FEATURES.available() else "sift"
 START_OFFSET = (9.0, -8.0)  # metres east, north: a poor start position that only a map fix can correct
+START_ACCURACY = 5.0  # m per axis, what the tracker is told of that start (12 m is 1.7 sigma; a GNSS is told 2 m)
 
 
 def flat_sand(path, half: float = 240.0, res: float = 0.25, seed: int = 0) -> None:
@@ -59,7 +61,8 @@ def _config(case, out, **kw) -> TrackConfig:
     flight, reference, (lat, lon), cache = case
     return TrackConfig(images_dir=flight.images_dir, output=str(out), camera_file=flight.camera_json,
                        truth_file=flight.poses_json, reference=reference, reference_feature=REF_FEATURE,
-                       start_lat=lat, start_lon=lon, cache_dir=cache, outlines=flight.buildings, **kw)
+                       start_lat=lat, start_lon=lon, cache_dir=cache, outlines=flight.buildings,
+                       kalman=KalmanConfig(start_sigma=START_ACCURACY), **kw)
 
 
 def test_shape_fixes_recover_the_position_where_local_features_fail(low_texture_flight, tmp_path):
@@ -112,7 +115,7 @@ def test_track_flight_with_shapes_through_qgis_process(qgis_process, low_texture
     flight, reference, (lat, lon), cache = low_texture_flight
     out = tmp_path / "qp.gpkg"
     res = qgis_process("uavmosaic:track_flight", INPUT=flight.images_dir, CAMERA=flight.camera_json,
-                       START=f"{lon},{lat} [EPSG:4326]", REFERENCE=reference, REF_FEATURE=FEATURES.names().index(REF_FEATURE), OUTLINES=flight.buildings, USE_SHAPES=True, TRUTH=flight.poses_json,
+                       START=f"{lon},{lat} [EPSG:4326]", START_ACCURACY=START_ACCURACY, REFERENCE=reference, REF_FEATURE=FEATURES.names().index(REF_FEATURE), OUTLINES=flight.buildings, USE_SHAPES=True, TRUTH=flight.poses_json,
                        CACHE_FOLDER=cache, OUTPUT=str(out))
     r = res["results"]
     assert r["OUTPUT"] == str(out) and r["FRAME_COUNT"] == flight.frames
