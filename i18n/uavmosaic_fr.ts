@@ -2969,6 +2969,14 @@
             <translation>Cap de départ (degrés)</translation>
         </message>
         <message>
+            <source>Start position accuracy (m)</source>
+            <translation>Précision de la position de départ (m)</translation>
+        </message>
+        <message>
+            <source>Horizontal error of the start position, one sigma per axis in metres: the GNSS fix before GPS was lost (a consumer drone's GNSS: 1.5-2 m; RTK: 0.05) or of the position given. It is the only measure of the reference map's own georeferencing error, so it bounds how much of that error the track keeps.</source>
+            <translation>Erreur horizontale de la position de départ, un sigma par axe en mètres : le point GNSS avant la perte du GPS (GNSS d'un drone grand public : 1,5-2 m ; RTK : 0,05) ou de la position donnée. C'est la seule mesure de l'erreur de géoréférencement propre à la carte de référence : elle borne la part de cette erreur que garde la trace.</translation>
+        </message>
+        <message>
             <source>Terrain elevation raster (any CRS) for the height above ground; flat terrain when empty.</source>
             <translation>Raster d'élévation du terrain (tout SCR) pour la hauteur au-dessus du sol ; terrain plat si vide.</translation>
         </message>
