@@ -27,6 +27,8 @@ from . import transforms
 
 log = logging.getLogger(__name__)
 
+OUTLIER_REL = 0.006 * math.sqrt(2.0)  # OpenSfM's bundle outlier threshold (0.006 of the image size), for 2 rays
+LM_DAMPING = 1e-6  # relative to the normal matrix's diagonal: a Gauss-Newton step while the cost falls
 POSE_EPS = np.array([1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6])  # finite-difference steps: metres, radians
 ACCEPT_GAIN = 0.9  # a solved lens must cut the robust cost by 10 %: less is noise fitted, not a lens
 EXTEND_GAIN = 0.95  # k3, p1, p2 are kept only when they cut the robust cost by 5 %: the matches'
@@ -131,6 +133,11 @@ class _PoseProblem:
         """The same problem with every ray recomputed through `camera`."""
         return replace(self, camera=camera, RI=rays(camera, self.DI), RJ=rays(camera, self.DJ),
                        PR_R=rays(camera, self.PR_UV) if len(self.PR_C) else self.PR_R)
+
+    def keeping(self, matches: np.ndarray) -> "_PoseProblem":
+        """The same problem with only the sampled matches flagged in `matches`."""
+        return replace(self, DI=self.DI[matches], DJ=self.DJ[matches], CI=self.CI[matches], CJ=self.CJ[matches],
+                       RI=self.RI[matches], RJ=self.RJ[matches])
 
     def without_heights(self) -> "_PoseProblem":
         """The same problem with the camera heights left free."""
@@ -360,28 +367,53 @@ class _State:
     normal: Optional[sparse.csc_matrix] = None
 
 
+def _objective(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, lens: Optional[LensModel],
+               theta: Optional[np.ndarray]) -> float:
+    """The robust cost the iterations minimise: soft-L1 over matches and GCPs, squares of the weak priors."""
+    if lens is not None:
+        pb = pb.with_camera(lens.camera(theta))
+    z_pair, z_prior, _, _ = _heights_at(pb, q, grid, zn)
+    blocks: list = []
+    rhs: list = []
+    n_par = q.size + len(zn) + (len(theta) if lens is not None else 0)
+    _regularisers(pb, q, grid, zn, lens, theta, n_par, blocks, rhs)
+    cost = _robust_cost(pb.pair_res(q, q, z_pair), pb.robust_scale) + sum(float(v @ v) for v in rhs)
+    return cost + (_robust_cost(pb.prior_res(q, z_prior), pb.robust_scale) if len(pb.PR_C) else 0.0)
+
+
 def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn: Optional[np.ndarray] = None,
                  lens: Optional[LensModel] = None, theta: Optional[np.ndarray] = None) -> _State:
-    """Gauss-Newton over poses (and the height nodes `zn` of `grid`, and the camera parameters
-    `theta` of `lens`, when given)."""
+    """Levenberg-Marquardt over poses (and the height nodes `zn` of `grid`, and the camera parameters
+    `theta` of `lens`, when given): a step is taken only when it lowers the robust cost, else the
+    damping grows. Plain Gauss-Newton oscillated on a tilted GCP-only flight with the lens free
+    (pitch jumping 20 deg between iterations, the cost going up)."""
     nf, k = q.shape
     zn = zn if zn is not None else np.zeros(0)
     theta = None if lens is None else (lens.values(lens.start) if theta is None else theta.copy())
     n_geo = k * nf + len(zn)
     N = None
+    damping = LM_DAMPING
+    cost = _objective(pb, q, grid, zn, lens, theta)
     for _ in range(iterations):
-        if lens is not None:
-            pb = pb.with_camera(lens.camera(theta))
-        z_pair, z_prior, wi, ni = _heights_at(pb, q, grid, zn)
-        A, r = _pose_system(pb, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
-        N = (A.T @ A).tocsc()
-        N = N + sparse.diags(N.diagonal() * 1e-6 + 1e-12)
-        step = sparse_solve(N, -(A.T @ r))
-        dq = step[:k * nf].reshape(nf, k)
-        q = q + dq
-        zn = zn + step[k * nf:n_geo]
-        if lens is not None:
-            theta = theta + step[n_geo:]
+        pbi = pb.with_camera(lens.camera(theta)) if lens is not None else pb
+        z_pair, z_prior, wi, ni = _heights_at(pbi, q, grid, zn)
+        A, r = _pose_system(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
+        N0 = (A.T @ A).tocsc()
+        N = N0 + sparse.diags(N0.diagonal() * LM_DAMPING + 1e-12)  # kept for the parameters' uncertainty
+        g = -(A.T @ r)
+        while damping < 1e6:
+            step = sparse_solve(N0 + sparse.diags(N0.diagonal() * damping + 1e-12), g)
+            trial = (q + step[:k * nf].reshape(nf, k), zn + step[k * nf:n_geo],
+                     None if lens is None else theta + step[n_geo:])
+            trial_cost = _objective(pb, trial[0], grid, trial[1], lens, trial[2])
+            if np.isfinite(trial_cost) and trial_cost <= cost:
+                break
+            damping *= 10.0
+        else:
+            break
+        dq = trial[0] - q
+        q, zn, theta, cost = trial[0], trial[1], trial[2], trial_cost
+        damping = max(LM_DAMPING, damping / 10.0)
         if np.abs(dq[:, :3]).max() < 1e-3 and np.abs(dq[:, 3:]).max() < 1e-6 and \
                 np.abs(step[k * nf:n_geo]).max(initial=0.0) < 1e-3 and \
                 (lens is None or np.all(np.abs(step[n_geo:]) < lens.steps())):
@@ -405,12 +437,25 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
 def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations: int) -> Tuple[_PoseProblem, _State, Calibration]:
     """Solve the camera with the poses; keep it only if it lowers the robust cost clearly and is
     well determined, then try k3, p1, p2 and keep them if they cut the cost by EXTEND_GAIN. Falls
-    back to the start camera (saying why) otherwise."""
-    cost0 = _robust_cost(pb.pair_res(start.q, start.q, start.z_pair), pb.robust_scale)
+    back to the start camera (saying why) otherwise. As OpenSfM does after a bundle, matches the
+    solved model leaves far off are dropped and the camera solved again: on a town flight tilted 14 deg,
+    cross-line pairs matched on a roof plane (20-30 px off the ground) pulled cy 60 px off. The problem
+    returned holds the matches kept (all of them when it falls back)."""
+    full = pb
     state = _solve_poses(pb, start.q, iterations, lens=lens)
+    if np.all(np.isfinite(state.theta)) and np.all(np.isfinite(state.q)):
+        off = np.linalg.norm(pb.with_camera(lens.camera(state.theta)).pair_res(state.q, state.q, state.z_pair), axis=1)
+        keep = off <= OUTLIER_REL * max(pb.camera.width, pb.camera.height) / pb.match_sigma_px
+        if not keep.all() and keep.sum() >= 0.5 * keep.size:
+            log.debug("self-calibration: %d of %d sampled matches off the solved model dropped", (~keep).sum(), keep.size)
+            pb = pb.keeping(keep)
+            start = replace(start, z_pair=start.z_pair[keep])
+            state = _solve_poses(pb, start.q, iterations, lens=lens)
+    cost0 = _robust_cost(pb.pair_res(start.q, start.q, start.z_pair), pb.robust_scale)
     solved = pb.with_camera(lens.camera(state.theta))
     cost1 = _robust_cost(solved.pair_res(state.q, state.q, state.z_pair), pb.robust_scale)
-    sig = _theta_sigmas(state, len(state.theta))
+    finite = np.all(np.isfinite(state.theta)) and np.all(np.isfinite(state.q))
+    sig = _theta_sigmas(state, len(state.theta)) if finite else np.full(len(state.theta), np.nan)
     named = dict(zip(lens.free, sig))
     f_rel = named.get("f", 0.0) / math.sqrt(pb.camera.fx * pb.camera.fy)
     why = ""
@@ -426,7 +471,7 @@ def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations
               f"k1 {named.get('k1', 0.0):.3f})"
     if why:
         log.warning("self-calibration fell back to the %s camera: %s", lens.start.source, why)
-        free = pb.without_heights()  # the recorded heights were there to fix the focal length only
+        free = full.without_heights()  # the recorded heights were there to fix the focal length only
         return free, _solve_poses(free, start.q, iterations), Calibration(None, lens.free, why, cost0, cost1)
     model, theta, chosen, cost = lens.free, state.theta, state, cost1
     if lens.free[0] == "f":
@@ -493,7 +538,7 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
         log.warning("terrain not modelled: without a calibrated camera the unmodelled lens distortion would "
                     "bend the ground into a dome, so the mosaic is planar")
         terrain_cell = None
-    heights_field = None
+    heights_field, grid = None, None
     if terrain_cell:
         grid = terrain.NodeGrid.covering(_ground(state.q, pb.CI, pb.RI, 0.0), terrain_cell)
         state = _solve_poses(pb, state.q, iterations, grid, np.zeros(grid.size), lens=lens)
@@ -505,7 +550,9 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
     prior = pb.prior_res(state.q, state.z_prior)
     pr = [p for p in priors if p.frame in col]
     out = {f: pose_homography(state.q[col[f]], cam.fx, cam.fy, cam.cx, cam.cy) for f in frames}
-    _, _, _, _, pair_of = pair_samples(pairs, col, points_per_pair)
-    return Placement(out, pair_rms(pairs, pair_of, pb.pair_res(state.q, state.q, state.z_pair), match_sigma_px),
+    DI, DJ, CI, CJ, pair_of = pair_samples(pairs, col, points_per_pair)
+    every = replace(pb, DI=DI, DJ=DJ, CI=CI, CJ=CJ).with_camera(cam)  # the pairs' residuals over all their matches
+    z_every = _heights_at(every, state.q, grid, state.zn)[0]
+    return Placement(out, pair_rms(pairs, pair_of, every.pair_res(state.q, state.q, z_every), match_sigma_px),
                      {p.frame: prior[m_] * p.sigma for m_, p in enumerate(pr)},
                      {f: state.q[col[f]].copy() for f in frames}, heights_field), calibration
