@@ -177,11 +177,18 @@ def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens:
     cell = terrain_cell(sol.transforms, cam) if relief else None
     heights = {k: (frames[k].height, cfg.height_sigma_m) for k in sol.transforms
                if frames[k].height and frames[k].xy is not None} if lens.model and "f" in lens.model.free else None
+    planar = sol.transforms
     sol, calibration = bundle.refine_poses(sub_pairs, priors, sol.transforms, cam, gauge=gauge, terrain_cell=cell,
                                            heights=heights, lens=lens.model,
                                            tilts=tilt_priors(cfg, frames, list(sol.transforms)),
                                            ground_points=ground, ground_sigma_m=2.0 * cfg.gcp_sigma_m,
                                            lens_known=cfg.camera_file is not None)
+    if not all(np.isfinite(W).all() for W in sol.transforms.values()):
+        log.warning("the pose adjustment of frames %s diverged (is the camera's focal length right?): they keep "
+                    "their planar placement", ", ".join(frames[k].name for k in sorted(planar)[:3]) + " ...")
+        if lens.model is not None:
+            lens.calibration, lens.model = calibration, None
+        return planar
     if lens.model is not None:
         lens.calibration, lens.model = calibration, None
         if calibration.camera is not None:
@@ -310,4 +317,21 @@ def gcp_residuals(gcps: List[FrameGcp], W: Dict[int, np.ndarray], surface: Dict[
             if r["residual_m"] > limit:
                 r["flag"] = f"residual {r['residual_m']:.2f} m far above the others (median {np.median(res):.2f} m)"
                 log.warning("GCP %s in %s: %s; it was down-weighted", r["name"], r["image"], r["flag"])
+    for role in ("control", "check"):
+        points, per_obs = point_errors(rows, role)
+        if points.size:
+            log.info("%s points: RMSE %.3f m over %d points (their observations averaged), %.3f m per observation "
+                     "(%d, each with its own click error)", "GCP control" if role == "control" else "Checkpoint",
+                     float(np.sqrt(np.mean(points ** 2))), points.size, float(np.sqrt(np.mean(per_obs ** 2))),
+                     per_obs.size)
     return rows
+
+
+def point_errors(rows: List[dict], role: str) -> Tuple[np.ndarray, np.ndarray]:
+    """(error of each point of `role`, its observations' ground positions averaged as a multi-ray
+    intersection does; error of each observation) in metres, from `gcp_residuals` rows."""
+    used = [r for r in rows if r["role"] == role and r["residual_m"] is not None]
+    names = sorted({r["name"] for r in used})
+    points = [np.hypot(np.mean([r["dx"] for r in used if r["name"] == n]),
+                       np.mean([r["dy"] for r in used if r["name"] == n])) for n in names]
+    return np.array(points, float), np.array([r["residual_m"] for r in used], float)
