@@ -194,3 +194,29 @@ def raster_accuracy(raster, reference, window: int = 64, step: int = 0, min_scor
                           float(np.mean(dx)) * res if length.size else nan, float(-np.mean(dy)) * res if length.size else nan,
                           float(np.sqrt(np.mean(rel ** 2))) * res if rel.size else nan,
                           float(np.median(rel)) * res if rel.size else nan)
+
+
+def point_offsets(raster, reference, points_xy: np.ndarray, window: int = 48) -> np.ndarray:
+    """(dx, dy) in metres of the RGB(A) GeoTIFF `raster` against `reference` at each map point (x, y):
+    where a checkpoint really lies in the delivered raster, by phase correlation of a window centred on
+    it. NaN where the window leaves the covered area or holds no texture."""
+    from ..io.raster import open_georaster
+
+    with open_georaster(str(raster), "raster to measure") as src:
+        img = _grey(src.read([1, 2, 3]).transpose(1, 2, 0))
+        valid = src.read(4) > 0 if src.count >= 4 else np.ones(img.shape, bool)
+        ref = _grey(_reference_on(reference, src, np.eye(3)))
+        inv = ~src.transform
+        res = float(src.res[0])
+    hann = cv2.createHanningWindow((window, window), cv2.CV_32F)
+    out = np.full((len(points_xy), 2), np.nan)
+    for n, (x, y) in enumerate(np.asarray(points_xy, float)):
+        c, r = (int(round(v)) - window // 2 for v in inv * (x, y))
+        if r < 0 or c < 0 or r + window > img.shape[0] or c + window > img.shape[1]:
+            continue
+        pa, pb = ref[r:r + window, c:c + window], img[r:r + window, c:c + window]
+        if not valid[r:r + window, c:c + window].all() or pa.std() < 4.0 or pb.std() < 4.0:
+            continue
+        (dx, dy), _ = cv2.phaseCorrelate(pa.copy(), pb.copy(), hann)
+        out[n] = dx * res, -dy * res
+    return out
