@@ -207,6 +207,7 @@ class PhotoTags:
     flight_yaw: float
     make: str = "UAV Mosaic"
     model: str = "SimCam"
+    focal_plane_px_per_mm: Optional[float] = None  # written as DSLRs do when the model is not in the sensor database
 
 
 def _rational(x: float, limit: int = 1000000) -> TiffImagePlugin.IFDRational:
@@ -231,6 +232,10 @@ def build_exif(tags: PhotoTags) -> Image.Exif:
     sub[TAG["DateTimeOriginal"]] = tags.time.strftime("%Y:%m:%d %H:%M:%S")
     sub[TAG["FocalLength"]] = _rational(tags.focal_mm, 1000)
     sub[TAG["FocalLengthIn35mmFilm"]] = int(tags.focal_35mm)
+    if tags.focal_plane_px_per_mm:
+        sub[TAG["FocalPlaneXResolution"]] = _rational(tags.focal_plane_px_per_mm, 1000)
+        sub[TAG["FocalPlaneYResolution"]] = _rational(tags.focal_plane_px_per_mm, 1000)
+        sub[TAG["FocalPlaneResolutionUnit"]] = 4
     gps: dict = {}
     gps[GPSTAG["GPSVersionID"]] = b"\x02\x03\x00\x00"
     gps[GPSTAG["GPSLatitudeRef"]] = "N" if tags.lat >= 0 else "S"

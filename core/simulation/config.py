@@ -58,6 +58,7 @@ class SimulationConfig:
     noise_sigma: float = 2.0
     jpeg_quality: int = 92
     gcp_targets: int = 12
+    gcp_target_m: float = 2.0  # side of a painted checkerboard target (a kite survey lays ~0.5 m ones)
     # what a user's metadata and clicks really carry (drawn from their own stream: the scene and
     # photos of a seed do not change with them)
     attitude_sigma_deg: float = 1.0  # error of the XMP gimbal pitch/roll: the true tilt stays hidden

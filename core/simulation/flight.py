@@ -137,10 +137,14 @@ def _photo_tags(cfg, cam, pose: FramePose, crs, rng, meta_rng) -> PhotoTags:
     if cfg.xmp_attitude:
         pitch, roll = (np.array([pose.pitch_offset, pose.roll]) + meta_rng.normal(0.0, cfg.attitude_sigma_deg, 2))
         pitch, roll = float(pitch) - 90.0, float(roll)
+    # the sensor database knows "SimCam" at its default 6.17 mm; another sensor is told by the focal plane
+    other_sensor = abs(sensor_w - SimulationConfig.sensor_width_mm) > 1e-6
     return PhotoTags(lat=float(lat), lon=float(lon), abs_alt=pose.gps_centre[2], rel_alt=pose.rel_alt,
                      focal_mm=focal_mm, focal_35mm=int(round(f35)),
                      time=_dt.datetime.fromisoformat(pose.time),
-                     gimbal_pitch=pitch, gimbal_yaw=yaw_rep, gimbal_roll=roll, flight_yaw=yaw_rep)
+                     gimbal_pitch=pitch, gimbal_yaw=yaw_rep, gimbal_roll=roll, flight_yaw=yaw_rep,
+                     model="SimCam DSLR" if other_sensor else "SimCam",
+                     focal_plane_px_per_mm=cam.width / sensor_w if other_sensor else None)
 
 
 def _clicks(observations, cfg, rng):

@@ -14,6 +14,9 @@ from .config import SimulationConfig
 from .scene import Building, Grid, Scene
 
 
+FINE_TEXTURE_M = 0.05  # grass tufts and gravel: ground detail only a low flight (kite, pole) resolves
+
+
 def _noise(rng, rows, cols, scale_px, octaves=3):
     """Smooth multi-octave value noise in [-1, 1] (upsampled random grids)."""
     out = np.zeros((rows, cols), np.float32)
@@ -54,6 +57,8 @@ def _procedural_texture(cfg, rng, grid: Grid):
     n1 = _noise(rng, rows, cols, 6.0 / res, 4)
     n2 = _noise(rng, rows, cols, 0.6 / res, 2)
     shade = 1.0 + stripes + 0.18 * n1 + 0.12 * n2
+    if res < FINE_TEXTURE_M / 2.5:
+        shade += 0.2 * _noise(np.random.default_rng([cfg.seed, 3]), rows, cols, FINE_TEXTURE_M / res, 3)
     for ch in range(3):
         img[..., ch] = base[labels, ch] * shade
     del shade, stripes, labels
@@ -148,7 +153,7 @@ def _layout(cfg, rng, grid: Grid, occupied: np.ndarray):
         if len(targets) >= cfg.gcp_targets:
             break
         x, y = rng.uniform(0.08, 0.92) * cols, rng.uniform(0.08, 0.92) * rows
-        r = px(2.5)
+        r = px(1.25 * cfg.gcp_target_m)
         if occupied[max(0, int(y) - r):int(y) + r, max(0, int(x) - r):int(x) + r].any():
             continue
         targets.append((x, y))
@@ -156,7 +161,7 @@ def _layout(cfg, rng, grid: Grid, occupied: np.ndarray):
     return buildings, targets
 
 
-def _paint_roofs_and_targets(img, grid, buildings, targets, rng):
+def _paint_roofs_and_targets(img, grid, buildings, targets, rng, target_m):
     res = grid.res
     out = []
     for b, poly, colour in buildings:
@@ -176,7 +181,7 @@ def _paint_roofs_and_targets(img, grid, buildings, targets, rng):
             cv2.rectangle(img, (int(col) - sz, int(row) - sz), (int(col) + sz, int(row) + sz),
                           (tone, tone, tone), -1)
         out.append(b)
-    half = max(1, int(round(0.5 / res)))
+    half = max(1, int(round(target_m / 4 / res)))
     for x, y in targets:
         x, y = int(round(x)), int(round(y))
         cv2.rectangle(img, (x - 2 * half, y - 2 * half), (x + 2 * half, y + 2 * half), (250, 250, 250), -1)
@@ -282,7 +287,7 @@ def build_scene(cfg: SimulationConfig, cam: Camera, plan_xy: np.ndarray, rng: np
     building_specs, targets_px = _layout(cfg, rng, grid, occupied)
     extent = (grid.x0, grid.y0 - grid.rows * grid.res, grid.x0 + grid.cols * grid.res, grid.y0)
     terrain, tgrid = _terrain_grid(cfg, rng, extent, crs=crs)
-    placed = _paint_roofs_and_targets(img, grid, building_specs, targets_px, rng)
+    placed = _paint_roofs_and_targets(img, grid, building_specs, targets_px, rng, cfg.gcp_target_m)
     texture = np.clip(img, 0, 255).astype(np.uint8)
     scene = Scene(crs, texture, grid, terrain, tgrid, [], np.zeros((0, 3)), water)
     buildings = []
