@@ -1,17 +1,20 @@
 """Tilted frames (kites, poles, banking wings: 10-20 deg off nadir) placed from matches and GCPs alone."""
 import json
 from collections import Counter
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from uavmosaic.core import simulation as sim
 from uavmosaic.core.io.metadata import PhotoMeta
+from uavmosaic.core.georef.quality import point_offsets
+from uavmosaic.core.mosaic import solve
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.frames import frame_reason, load_survey
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.placement import rotations
-from uavmosaic.core.mosaic.solve import tilt_priors
+from uavmosaic.core.mosaic.solve import point_errors, tilt_priors
 
 TILTED = dict(width=640, height=480, lines=2, frames_per_line=8, buildings=10, seed=3, water=False,
               terrain_relief_m=3.0, tilt_offset_deg=(14.0, 4.0), tilt_jitter_deg=3.0, gcp_targets=30,
@@ -80,13 +83,19 @@ def _marked_gcps(flight, path, n_control=5, n_check=2):
     return path, check
 
 
-@pytest.mark.parametrize("camera,limit_gsd", [(True, 2.2), (False, 2.2)])
-def test_tilted_gcp_only_flight_checkpoints(tilted, tmp_path, camera, limit_gsd):
+def _checkpoint_xy(gcp_file, names):
+    rows = [ln.split() for ln in open(gcp_file).read().split("\n")[1:] if ln]
+    return np.array([next((float(r[0]), float(r[1])) for r in rows if r[6] == n) for n in names])
+
+
+@pytest.mark.parametrize("camera", [True, False])
+def test_tilted_gcp_only_flight_checkpoints(tilted, tmp_path, camera):
     """Issue 13 target: no GPS, 5 GCPs clicked with 1 px noise, 2 checkpoints held out: checkpoint RMSE
-    <= 2 GSD, per observation (each carries its own click noise: 1.4 GSD with the true poses).
-    Measured with tilted pairs verified by a homography (USAC_ACCURATE): 1.86 GSD with the camera file,
-    2.04 self-calibrated on the PyPI stack (OpenCV 5); 1.98 and 2.05 on Debian's OpenCV 4.6 (plain RANSAC
-    gave 2.63 there); about 4 when tilted pairs were verified by a similarity."""
+    <= 2 GSD on the written raster (where the checkpoint targets really lie in it, against the truth
+    orthophoto). Measured 0.64 GSD on seed 3 with and without the camera file (PyPI).
+    The report's residuals are a second number: per observation each carries its own 1 px click
+    (1.4 GSD with the true poses): 1.86 GSD with the camera file, 2.04 self-calibrated; Debian's
+    OpenCV 4.6 1.98 and 2.05. Averaged per point, as a multi-ray intersection does, they are smaller."""
     gcps, check = _marked_gcps(tilted, tmp_path / "gcp_list.txt")
     res = build_orthomosaic(MosaicConfig(images=tilted.images_dir, output=str(tmp_path / "m.tif"), use_gps=False,
                                          gcp_file=str(gcps), camera_file=tilted.camera_json if camera else None,
@@ -95,6 +104,56 @@ def test_tilted_gcp_only_flight_checkpoints(tilted, tmp_path, camera, limit_gsd)
     rows = json.loads(open(res.report).read())["gcps"]
     held = [r["residual_m"] for r in rows if r["role"] == "check" and r["residual_m"] is not None]
     assert {r["name"] for r in rows if r["role"] == "check"} == set(check) and len(held) >= 6
-    rmse_gsd = float(np.sqrt(np.mean(np.square(held)))) / tilted.frame_gsd
-    print(f"checkpoint RMSE {rmse_gsd:.2f} GSD (camera file: {camera})")
-    assert rmse_gsd <= limit_gsd, rmse_gsd
+    d = point_offsets(res.output, tilted.orthophoto,
+                      _checkpoint_xy(gcps, check))
+    assert np.isfinite(d).all(), d
+    raster_gsd = float(np.sqrt(np.mean(np.sum(d ** 2, 1)))) / tilted.frame_gsd
+    obs_gsd = float(np.sqrt(np.mean(np.square(held)))) / tilted.frame_gsd
+    points_gsd = float(np.sqrt(np.mean(point_errors(rows, "check")[0] ** 2))) / tilted.frame_gsd
+    print(f"checkpoints (camera file: {camera}): written raster {raster_gsd:.2f} GSD; report {points_gsd:.2f} GSD "
+          f"per point, {obs_gsd:.2f} per observation")
+    assert raster_gsd <= 1.2 and points_gsd <= 2.0 and obs_gsd <= 2.2, (raster_gsd, points_gsd, obs_gsd)
+
+
+def test_diverged_pose_adjustment_keeps_the_planar_placement(tilted, tmp_path, monkeypatch, caplog):
+    """A pose solve that diverges (a focal length far off, say) leaves the similarity placement, with a
+    warning, instead of NaN transforms that crash the mosaic's grid."""
+    real = solve.bundle.refine_poses
+
+    def diverging(*args, **kwargs):
+        sol, calibration = real(*args, **kwargs)
+        return replace(sol, transforms={k: np.full((3, 3), np.nan) for k in sol.transforms}), calibration
+
+    monkeypatch.setattr(solve.bundle, "refine_poses", diverging)
+    gcps, check = _marked_gcps(tilted, tmp_path / "gcp_list.txt")
+    res = build_orthomosaic(MosaicConfig(images=tilted.images_dir, output=str(tmp_path / "m.tif"), use_gps=False,
+                                         gcp_file=str(gcps), camera_file=tilted.camera_json, workers=1))
+    assert res.placed == TILTED["lines"] * TILTED["frames_per_line"] and "diverged" in caplog.text
+    d = point_offsets(res.output, tilted.orthophoto,
+                      _checkpoint_xy(gcps, check))
+    assert np.nanmax(np.hypot(*d.T)) < 10 * tilted.frame_gsd, d
+
+
+@pytest.fixture(scope="module")
+def tilted_town(tmp_path_factory):
+    """The tilted flight over another town: its cross-line pairs match roof planes 20-30 px off the ground."""
+    return sim.run_simulation(sim.SimulationConfig(**{**TILTED, "seed": 5}), tmp_path_factory.mktemp("town"))
+
+
+def test_self_calibration_is_not_pulled_by_roof_planes(tilted_town, tmp_path):
+    """Without dropping the matches the solved model leaves far off, cy came out 182 px (truth 233.5) and
+    k1 +0.04 (truth -0.06), and the checkpoints were 3.6 GSD off on the written raster; now the camera is
+    the true one within its noise and the checkpoints 0.72 GSD (PyPI) / 0.97 (Debian) off."""
+    gcps, check = _marked_gcps(tilted_town, tmp_path / "gcp_list.txt")
+    res = build_orthomosaic(MosaicConfig(images=tilted_town.images_dir, output=str(tmp_path / "m.tif"),
+                                         use_gps=False, gcp_file=str(gcps), workers=1))
+    report = json.loads(open(res.report).read())
+    solved, truth = report["camera"], json.load(open(tilted_town.camera_json))
+    assert report["calibration"]["solved"], report["calibration"]
+    assert abs(solved["cx"] - truth["cx"]) < 5 and abs(solved["cy"] - truth["cy"]) < 5, (solved, truth)
+    assert abs(solved["k1"] - truth["k1"]) < 0.01, (solved["k1"], truth["k1"])
+    d = point_offsets(res.output, tilted_town.orthophoto, _checkpoint_xy(gcps, check))
+    raster_gsd = float(np.sqrt(np.nanmean(np.sum(d ** 2, 1)))) / tilted_town.frame_gsd
+    print(f"town seed 5, self-calibrated: cx {solved['cx']:.1f} cy {solved['cy']:.1f} k1 {solved['k1']:.4f}; "
+          f"checkpoints {raster_gsd:.2f} GSD on the written raster")
+    assert np.isfinite(d).sum() >= 2 and raster_gsd <= 1.5, raster_gsd
