@@ -98,8 +98,8 @@ def test_unknown_lens_is_solved_and_the_raster_is_within_a_pixel(unknown_lens, t
     assert abs(solved.fx / true.fx - 1) < 0.01 and abs(solved.k1 - true.k1) < 0.01, (solved, true)
     acc = raster_accuracy(res.output, unknown_lens.orthophoto)
     print("unknown lens, self-calibrated:", acc.line())
-    assert acc.relative_rmse_gsd <= 1.2, acc  # measured 0.75 on PyPI (OpenCV 5), 1.14 on Debian (OpenCV 4.6)
-    # measured 2.94 m against a mean GPS error of 2.37 m: the rest is the block's rotation and
+    assert acc.relative_rmse_gsd <= 1.0, acc  # the target; measured 0.60 on PyPI (OpenCV 5), 0.89 on Debian (4.6)
+    # measured 2.76-2.81 m against a mean GPS error of 2.37 m: the rest is the block's rotation and
     # scale, which 24 noisy GPS positions fix only to about a metre at its edges (not the issue's
     # |mean GPS error| + 1 GSD on this small block; the 40-photo bench flight is in the README)
     assert acc.absolute_rmse_m <= _mean_gps_error(unknown_lens) + 0.9, (acc, _mean_gps_error(unknown_lens))
