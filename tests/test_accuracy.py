@@ -27,6 +27,12 @@ UNKNOWN_LENS = dict(width=480, height=360, lines=2, frames_per_line=12, building
                     water=False, seed=21, k1=-0.12, k2=0.05, k3=0.0, p1=0.0, p2=0.0, tilt_jitter_deg=0.5,
                     exif_focal_error=0.05, attitude_sigma_deg=1.0, gcp_targets=0)
 
+# the issue's target flight at 640x480 instead of 1600x1200: two lines of 20 at 1000 m (GSD 2.0 m)
+ISSUE_FLIGHT = dict(seed=5, width=640, height=480, altitude=1000.0, lines=2, frames_per_line=20, hfov_deg=65.886,
+                    k1=-0.12, k2=0.05, k3=0.0, p1=0.0, p2=0.0, tilt_jitter_deg=0.5, exif_focal_error=0.05,
+                    attitude_sigma_deg=1.0, buildings=20, building_max_height_m=30.0, terrain_relief_m=10.0,
+                    gcp_targets=0)
+
 
 @pytest.fixture(scope="module")
 def flat(tmp_path_factory):
@@ -124,3 +130,22 @@ def test_overlapping_windows_measure_the_true_shift_on_both_stacks():
     f = displacement_field(a.astype(np.uint8), b.astype(np.uint8), window=64, step=16)
     assert f.dx.size > 100
     assert abs(np.median(f.dx) - 4.0) < 0.5 and abs(np.median(f.dy) - 2.0) < 0.5, (np.median(f.dx), np.median(f.dy))
+
+
+def test_issue_targets_on_its_flight_at_640_px(tmp_path):
+    """Issue 13's targets on its own flight (two lines of 20 at 1000 m, k1 -0.12, EXIF focal 5 % long, 0.5 deg
+    hidden tilt, 1 deg gimbal error, no camera file), at 640 x 480: relative <= 1 GSD, absolute <= |mean GPS
+    error| + 1 GSD, f within 1 %, k1 within 0.01. Measured 0.49 GSD, 1.69 m against 2.82 m, f +0.51 %, k1
+    -0.0005 (PyPI); 0.45 GSD, 1.69 m (Debian). Seeds 3 and 7 (HFOV 65.9): 0.36 / 0.45 GSD, 3.90 / 2.37 m
+    against 4.41 / 3.50 m (PyPI)."""
+    flight = sim.run_simulation(sim.SimulationConfig(**ISSUE_FLIGHT), tmp_path / "flight")
+    res = build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(tmp_path / "m.tif"), workers=1))
+    report = MosaicReport.load(res.report)
+    true = Camera.load(flight.camera_json)
+    acc = raster_accuracy(res.output, flight.orthophoto)
+    limit = _mean_gps_error(flight) + acc.gsd_m
+    print(f"issue flight at 640 px: {acc.line()}; absolute target {limit:.2f} m; "
+          f"f {100 * (report.camera.fx / true.fx - 1):+.2f} %, k1 {report.camera.k1 - true.k1:+.4f}")
+    assert report.calibration["solved"], report.calibration
+    assert abs(report.camera.fx / true.fx - 1) < 0.01 and abs(report.camera.k1 - true.k1) < 0.01, report.camera
+    assert acc.relative_rmse_gsd <= 1.0 and acc.absolute_rmse_m <= limit, (acc, limit)
