@@ -19,7 +19,7 @@ from ..camera.model import Camera
 from .blend import FeatherBlend, MultiBandBlend, bands_for, feather_weight, margin_rows
 from .features import THUMB, decode_factor, read_rgb
 from .gains import GAINS, Overlap, Photometry, estimate_photometry, radius2
-from .seams import SeamFrame, SeamOptions, above_ground, nearest_labels, neighbour_pairs, poly_mask, seam_factor
+from .seams import SEAM_METHODS, SeamFrame, SeamOptions, above_ground, nearest_labels, neighbour_pairs, poly_mask, seam_factor
 from .seams import seam_labels as seam_grid
 from ..io.raster import finish_geotiff
 from ..fileio import atomic_path
@@ -215,30 +215,87 @@ def _look(camera: Camera, fr: PlacedFrame, sg: SeamGrid, cache, rows: np.ndarray
 def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: Photometry,
                 method: str = "voronoi", options: SeamOptions = SeamOptions()) -> np.ndarray:
     """Owner frame of every seam-grid pixel (-1 = none, see `seams`), the frames' colours compensated
-    by `phot`."""
-    low, A = sg.low, sg.to_low
-    cache = _FrameCache(size=8, shrink=sg.f)
-    relief: dict = {}
+    by `phot`. `graphcut` and `dp` search on a grid of at least `options.search_m` (buildings are
+    metres wide; the cost falls with the square of the cell) and their labels are repeated onto the
+    seam grid. Each frame is sampled once over its box on the search grid (a bounded LRU of them,
+    so memory stays flat) and the height above ground once over the grid: the search only slices them."""
+    step = max(1, int(round(options.search_m / sg.low.gsd)))
+    if SEAM_METHODS.get(method) is None or step == 1:
+        return _search(frames, camera, sg, phot, method, options)
+    coarse = _search(frames, camera, _coarser(frames, camera, sg, step), phot, method, options)
+    labels = np.repeat(np.repeat(coarse, step, axis=0), step, axis=1)[:sg.low.rows, :sg.low.cols]
+    # the coarse cells lie inside their frames (eroded outlines); the rim they leave goes to the nearest nadir
+    rim = labels < 0
+    labels[rim] = nearest_labels(sg.frames, labels.shape, "nadir")[rim]
+    return labels
 
-    def sample(k, r0, r1, c0, c1):
-        fr = replace(frames[k], to_mosaic=A @ frames[k].to_mosaic)
-        mu, mv = _source_maps(camera, fr, low, r0, r1, c0, c1, step=4)
-        img = cache.get(fr.path)
-        sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
-        px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,
-                       borderMode=cv2.BORDER_REPLICATE)
-        return px.astype(np.float32) * _factor(camera, phot, fr.index, mu, mv)
+
+def _coarser(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, step: int) -> SeamGrid:
+    """The seam grid coarsened `step` times each way."""
+    low = replace(sg.low, gsd=sg.low.gsd * step, cols=int(math.ceil(sg.low.cols / step)),
+                  rows=int(math.ceil(sg.low.rows / step)))
+    sframes, A = _seam_frames(frames, camera, low, sg.f * step)
+    return SeamGrid(low, sg.f * step, sframes, A)
+
+
+def _search(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: Photometry, method: str,
+            options: SeamOptions) -> np.ndarray:
+    """seams.seam_labels on `sg`, with the frames' looks and the surface's height above ground."""
+    low = sg.low
+    looks = _SeamLooks(frames, camera, sg, phot)
+    relief: dict = {}
 
     def heights(k, r0, r1, c0, c1):
         sp = frames[k].surface
         if sp is None:
             return None
-        if id(sp.heights) not in relief:
-            relief[id(sp.heights)] = above_ground(sp.heights)
-        yy, xx = np.mgrid[r0:r1, c0:c1]
-        return relief[id(sp.heights)].at(low.x0 + (xx + 0.5) * low.gsd, low.y0 - (yy + 0.5) * low.gsd)
+        hf = sp.heights
+        key = (hf.x0, hf.y0, hf.cell, hf.z.shape, hf.z.tobytes())  # frames carry copies of one surface
+        if key not in relief:
+            yy, xx = np.mgrid[0:low.rows, 0:low.cols]
+            relief[key] = above_ground(hf).at(low.x0 + (xx + 0.5) * low.gsd,
+                                              low.y0 - (yy + 0.5) * low.gsd).astype(np.float32)
+        return relief[key][r0:r1, c0:c1]
 
-    return seam_grid(sg.frames, (low.rows, low.cols), method, sample, heights, options, low.gsd)
+    return seam_grid(sg.frames, (low.rows, low.cols), method, looks.window, heights, options, low.gsd)
+
+
+class _SeamLooks:
+    """Compensated colours of frames on the seam grid, each sampled once over its box (LRU of `size`)."""
+
+    def __init__(self, frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: Photometry,
+                 size: int = 24) -> None:
+        self.frames, self.camera, self.sg, self.phot, self.size = frames, camera, sg, phot, size
+        self.decoded = _FrameCache(size=4, shrink=sg.f)
+        self.items: "OrderedDict[int, tuple]" = OrderedDict()
+
+    def _look(self, k: int):
+        if k in self.items:
+            self.items.move_to_end(k)
+            return self.items[k]
+        sg, camera = self.sg, self.camera
+        r0, r1, c0, c1 = sg.frames[k].box((sg.low.rows, sg.low.cols))
+        fr = replace(self.frames[k], to_mosaic=sg.to_low @ self.frames[k].to_mosaic)
+        mu, mv = _source_maps(camera, fr, sg.low, r0, r1, c0, c1, step=4)
+        img = self.decoded.get(fr.path)
+        sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
+        px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,
+                       borderMode=cv2.BORDER_REPLICATE)
+        look = ((r0, c0), np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32))
+        self.items[k] = look
+        if len(self.items) > self.size:
+            self.items.popitem(last=False)
+        return look
+
+    def window(self, k: int, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+        """Frame k's colours (a fresh float32 array) over seam-grid window [r0, r1) x [c0, c1); 0 off its box."""
+        (br, bc), img = self._look(k)
+        out = np.zeros((r1 - r0, c1 - c0, 3), np.float32)
+        a0, a1 = max(r0, br), min(r1, br + img.shape[0])
+        b0, b1 = max(c0, bc), min(c1, bc + img.shape[1])
+        if a0 < a1 and b0 < b1:
+            out[a0 - r0:a1 - r0, b0 - c0:b1 - c0] = img[a0 - br:a1 - br, b0 - bc:b1 - bc]
+        return out
 
 
 def _factor(camera: Camera, phot: Photometry, k: int, mu: np.ndarray, mv: np.ndarray) -> np.ndarray:

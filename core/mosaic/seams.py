@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Sequence, Set, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import cv2
 import numpy as np
@@ -49,18 +49,24 @@ class SeamFrame:
     centre: np.ndarray
     nadir: np.ndarray
 
+    def box(self, shape: Tuple[int, int]) -> Tuple[int, int, int, int]:
+        """Window (r0, r1, c0, c1) of the grid of `shape` holding the frame."""
+        return _bbox(self, shape)
+
 
 @dataclass(frozen=True)
 class SeamOptions:
-    """Band half-width around the nadir bisector where the cut may move (seam-grid px); reach of
+    """Band half-width around the nadir bisector where the cut may move (m); reach of
     the raised-object search either side of a cell border (m); the colour disagreement above
     which a pixel counts as off-plane (x the pair's median, and at least `min_diff`); the height
     above ground (m) that counts as raised; the weight of the bisector-distance term; the
     distance-to-edge (m) below which a raised mask is a bridge between two objects; the margin
     (m) kept between a raised object and a seam; blobs whose convex hull is at most
-    `hull_ratio` times their area are made convex; smaller blobs are ignored."""
+    `hull_ratio` times their area are made convex; blobs under `min_blob_m2` are ignored; colour
+    differences are smoothed and masks closed over `smooth_m`; the search runs on a grid of cells
+    at least `search_m` (m) wide."""
 
-    band_px: int = 40
+    band_m: float = 10.0
     reach_m: float = 25.0
     diff_ratio: float = 3.0
     min_diff: float = 30.0
@@ -69,7 +75,9 @@ class SeamOptions:
     core_m: float = 2.0
     blob_margin_m: float = 1.5
     hull_ratio: float = 1.5
-    min_blob_px: int = 16
+    min_blob_m2: float = 1.0
+    smooth_m: float = 1.25
+    search_m: float = 0.5
 
 
 def poly_mask(outline: np.ndarray, r0: int, r1: int, c0: int, c1: int, erode: bool = True) -> np.ndarray:
@@ -108,12 +116,34 @@ def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str 
 
 def neighbour_pairs(labels: np.ndarray) -> List[Tuple[int, int]]:
     """Pairs of frames whose cells touch (4-neighbourhood), sorted."""
-    pairs: Set[Tuple[int, int]] = set()
-    for a, b in ((labels[:, :-1], labels[:, 1:]), (labels[:-1], labels[1:])):
-        sel = (a != b) & (a >= 0) & (b >= 0)
-        lo, hi = np.minimum(a[sel], b[sel]), np.maximum(a[sel], b[sel])
-        pairs.update(zip(lo.tolist(), hi.tolist()))
-    return sorted(pairs)
+    return sorted(pair_windows(labels, 0))
+
+
+def pair_windows(labels: np.ndarray, band: int) -> Dict[Tuple[int, int], Tuple[int, int, int, int]]:
+    """Window (r0, r1, c0, c1) of every touching pair's border, grown by `band`, in one pass."""
+    h, w = labels.shape
+    codes, rows, cols = [], [], []
+    for a, b, dr, dc in ((labels[:, :-1], labels[:, 1:], 0, 1), (labels[:-1], labels[1:], 1, 0)):
+        rr, cc = np.nonzero((a != b) & (a >= 0) & (b >= 0))
+        lo, hi = np.minimum(a[rr, cc], b[rr, cc]), np.maximum(a[rr, cc], b[rr, cc])
+        code = lo.astype(np.int64) * (int(labels.max()) + 1) + hi
+        codes += [code, code]
+        rows += [rr, rr + dr]
+        cols += [cc, cc + dc]
+    if not codes:
+        return {}
+    code, rr, cc = np.concatenate(codes), np.concatenate(rows), np.concatenate(cols)
+    order = np.argsort(code, kind="stable")
+    code, rr, cc = code[order], rr[order], cc[order]
+    starts = np.r_[0, np.nonzero(np.diff(code))[0] + 1]
+    n = int(labels.max()) + 1
+    out = {}
+    for s, r_lo, r_hi, c_lo, c_hi in zip(starts, np.minimum.reduceat(rr, starts), np.maximum.reduceat(rr, starts),
+                                         np.minimum.reduceat(cc, starts), np.maximum.reduceat(cc, starts)):
+        i, j = divmod(int(code[s]), n)
+        out[(i, j)] = (max(0, int(r_lo) - band), min(h, int(r_hi) + band + 1),
+                       max(0, int(c_lo) - band), min(w, int(c_hi) + band + 1))
+    return out
 
 
 def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str, sample: Sampler,
@@ -129,8 +159,9 @@ def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str
     locked = owners >= 0
     labels[locked] = owners[locked]
     finder = factory()
-    for i, j in neighbour_pairs(labels):
-        _refine_pair(labels, locked, frames, i, j, finder, sample, options)
+    band = _px(options.band_m, cell_m)
+    for (i, j), win in sorted(pair_windows(labels, band).items()):
+        _refine_pair(labels, locked, frames, i, j, win, band, finder, sample, options)
     return labels
 
 
@@ -144,15 +175,13 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
     object as all those frames see it, and goes to the frame whose nadir is nearest (it leans
     least there) among those that cover all of it."""
     raised = np.zeros(labels.shape, bool)
-    for i, j in neighbour_pairs(labels):
-        win = _pair_window(labels, i, j, _px(o.reach_m, cell_m))
-        if win is None:
-            continue
+    ks = _kernel(o.smooth_m, cell_m)
+    for (i, j), win in sorted(pair_windows(labels, _px(o.reach_m, cell_m)).items()):
         cells = labels[win[0]:win[1], win[2]:win[3]]
         cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & ((cells == i) | (cells == j))
         if cov.sum() < 16:
             continue
-        diff = np.linalg.norm(cv2.GaussianBlur(sample(i, *win) - sample(j, *win), (5, 5), 0), axis=2)
+        diff = np.linalg.norm(cv2.GaussianBlur(sample(i, *win) - sample(j, *win), (ks, ks), 0), axis=2)
         raised[win[0]:win[1], win[2]:win[3]] |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
         if heights is not None:
             for k in (i, j):
@@ -171,7 +200,7 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
     nadirs = np.array([fr.nadir for fr in frames])
     margin = _px(o.blob_margin_m, cell_m)
     grow = np.ones((2 * margin + 1,) * 2, np.uint8)
-    for part, (r0, r1, c0, c1) in _objects(raised, o, _px(o.core_m, cell_m), margin):
+    for part, (r0, r1, c0, c1) in _objects(raised, o, cell_m, margin):
         blob = cv2.dilate(part, grow) > 0
         cells = labels[r0:r1, c0:c1][blob]
         ks = np.unique(cells[cells >= 0])
@@ -194,14 +223,20 @@ def _px(metres: float, cell_m: float) -> int:
     return max(1, int(round(metres / cell_m)))
 
 
-def _objects(raised: np.ndarray, o: SeamOptions, core_px: int, margin_px: int):
+def _kernel(metres: float, cell_m: float) -> int:
+    """Odd kernel size (at least 3) spanning about `metres`."""
+    return 2 * _px(metres / 2, cell_m) + 1
+
+
+def _objects(raised: np.ndarray, o: SeamOptions, cell_m: float, margin_px: int):
     """Raised objects as (mask, window) pieces: the mask closed and filled, split where thin
     bridges join two objects (the cores are what lies more than `core_px` inside the mask; each
     pixel goes to the nearest core of its blob), each piece made convex when that adds little
     (`_hulls`). Windows carry room for the margin."""
     from scipy import ndimage
 
-    closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((5, 5), np.uint8))
+    core_px, ks = _px(o.core_m, cell_m), _kernel(o.smooth_m, cell_m)
+    closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((ks, ks), np.uint8))
     filled = ndimage.binary_fill_holes(closed)
     dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
     cores, n = ndimage.label(dist > core_px)
@@ -218,22 +253,8 @@ def _objects(raised: np.ndarray, o: SeamOptions, core_px: int, margin_px: int):
         r0, r1 = max(0, sl[0].start - pad), min(h, sl[0].stop + pad)
         c0, c1 = max(0, sl[1].start - pad), min(w, sl[1].stop + pad)
         part = _hulls(pieces[r0:r1, c0:c1] == c, o.hull_ratio)
-        if part.sum() >= o.min_blob_px:
+        if part.sum() * cell_m ** 2 >= o.min_blob_m2:
             yield part, (r0, r1, c0, c1)
-
-
-def _pair_window(labels: np.ndarray, i: int, j: int, band: int):
-    """Bounding window of the i/j boundary, grown by the band."""
-    a = labels == i
-    b = labels == j
-    edge = np.zeros_like(a)
-    edge[:, :-1] |= a[:, :-1] & b[:, 1:] | b[:, :-1] & a[:, 1:]
-    edge[:-1] |= a[:-1] & b[1:] | b[:-1] & a[1:]
-    rr, cc = np.nonzero(edge)
-    if not len(rr):
-        return None
-    h, w = labels.shape
-    return (max(0, rr.min() - band), min(h, rr.max() + band + 1), max(0, cc.min() - band), min(w, cc.max() + band + 1))
 
 
 def _hulls(mask: np.ndarray, ratio: float) -> np.ndarray:
@@ -249,26 +270,30 @@ def _hulls(mask: np.ndarray, ratio: float) -> np.ndarray:
     return out
 
 
-def _refine_pair(labels, locked, frames, i, j, finder, sample: Sampler, o: SeamOptions) -> None:
-    """Move the i/j seam within its band onto the cheapest path, around the locked raised blobs."""
-    win = _pair_window(labels, i, j, o.band_px)
-    if win is None:
-        return
+def _refine_pair(labels, locked, frames, i, j, win, band, finder, sample: Sampler, o: SeamOptions) -> None:
+    """Move the i/j seam within its band (inside `win`) onto the cheapest path, around the locked
+    raised blobs. The cut runs only over the bounding box of the free pixels (plus a frame of fixed
+    ones): the rest of the window cannot change."""
     r0, r1, c0, c1 = win
     cur = labels[r0:r1, c0:c1]
     cov_i, cov_j = poly_mask(frames[i].outline, *win), poly_mask(frames[j].outline, *win)
     yy, xx = np.mgrid[r0:r1, c0:c1].astype(np.float32)
-    d_i = np.hypot(xx - frames[i].nadir[0], yy - frames[i].nadir[1])
-    d_j = np.hypot(xx - frames[j].nadir[0], yy - frames[j].nadir[1])
-    both = ((cur == i) | (cur == j)) & cov_i & cov_j & ~locked[r0:r1, c0:c1]
-    free = both & (np.abs(d_i - d_j) < o.band_px)
+    gap = np.hypot(xx - frames[i].nadir[0], yy - frames[i].nadir[1]) - np.hypot(xx - frames[j].nadir[0],
+                                                                                   yy - frames[j].nadir[1])
+    free = ((cur == i) | (cur == j)) & cov_i & cov_j & ~locked[r0:r1, c0:c1] & (np.abs(gap) < band)
     if free.sum() < 16:
         return
-    img_i, img_j = sample(i, *win), sample(j, *win)
+    rr, cc = np.nonzero(free.any(axis=1))[0], np.nonzero(free.any(axis=0))[0]
+    a0, a1 = max(0, int(rr[0]) - 2), min(r1 - r0, int(rr[-1]) + 3)
+    b0, b1 = max(0, int(cc[0]) - 2), min(c1 - c0, int(cc[-1]) + 3)
+    crop = (slice(a0, a1), slice(b0, b1))
+    cur, free, cov_i, cov_j, gap = cur[crop], free[crop], cov_i[crop], cov_j[crop], gap[crop]
+    sub = (r0 + a0, r0 + a1, c0 + b0, c0 + b1)
+    img_i, img_j = sample(i, *sub), sample(j, *sub)
     m_i = (((cur == i) | free) & cov_i).astype(np.uint8) * 255
     m_j = (((cur == j) | free) & cov_j).astype(np.uint8) * 255
     # distance from the bisector as a colour step between the two images: the cut prefers the middle
-    pull = (o.nadir_weight * np.clip(np.abs(d_i - d_j) / o.band_px, 0, 1)).astype(np.float32)
+    pull = (o.nadir_weight * np.clip(np.abs(gap) / band, 0, 1)).astype(np.float32)
     img_i[..., 0] += pull
     img_j[..., 0] -= pull
     masks = [cv2.UMat(m_i), cv2.UMat(m_j)]
