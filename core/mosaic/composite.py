@@ -264,7 +264,7 @@ class _SeamLooks:
     """Compensated colours of frames on the seam grid, each sampled once over its box (LRU of `size`)."""
 
     def __init__(self, frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: Photometry,
-                 size: int = 24) -> None:
+                 size: int = 48) -> None:
         self.frames, self.camera, self.sg, self.phot, self.size = frames, camera, sg, phot, size
         self.decoded = _FrameCache(size=4, shrink=sg.f)
         self.items: "OrderedDict[int, tuple]" = OrderedDict()

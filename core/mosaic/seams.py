@@ -105,8 +105,8 @@ def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str 
             continue
         mask = poly_mask(fr.outline, r0, r1, c0, c1)
         p = fr.centre if by == "centre" else fr.nadir
-        yy, xx = np.mgrid[r0:r1, c0:c1]
-        d = np.hypot(xx - p[0], yy - p[1]).astype(np.float32)
+        yy, xx = np.ogrid[r0:r1, c0:c1]
+        d = np.square((xx - p[0]).astype(np.float32)) + np.square((yy - p[1]).astype(np.float32))
         sub_b, sub_l = best[r0:r1, c0:c1], labels[r0:r1, c0:c1]
         win = mask & (d < sub_b)
         sub_b[win] = d[win]
