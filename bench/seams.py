@@ -3,7 +3,8 @@ the written raster: share of raised objects a seam cuts or doubles as the frames
 roof and walls), the buildings moved by the mosaic's mean offset against the truth (`raw`: not
 moved, so the georeferencing error counts too; `footpr.`: a seam through the ground footprint), the colour step
 across seams against its floor at non-seam positions (evaluate.seam_colour_difference),
-photometric unevenness and relative error against the truth orthophoto, compositing time; and peak memory as the survey grows.
+photometric unevenness and relative error against the truth orthophoto, compositing time (wall, and CPU
+over every thread, which a loaded machine disturbs less); and peak memory as the survey grows.
 
     python bench/seams.py                       # voronoi+feather+frame gains (before) vs the others
     python bench/seams.py --scale 50 200        # compositing memory and time of the default, 50 -> 200 frames
@@ -25,15 +26,23 @@ TOWN = dict(seed=3, width=960, height=720, buildings=150, building_max_height_m=
 
 RUN = """
 import json, resource, sys, time
+from uavmosaic.core.mosaic import pipeline
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.simulation.evaluate import photometric_unevenness, seam_colour_difference, seam_crossing
 fl, out, seams, blend, gains = sys.argv[1:6]
+cpu = {}
+def timed(*a, _composite=pipeline.composite, **k):  # CPU seconds of compositing (every thread): the load-proof figure
+    t = time.process_time()
+    labels = _composite(*a, **k)
+    cpu["s"] = time.process_time() - t
+    return labels
+pipeline.composite = timed
 r = build_orthomosaic(MosaicConfig(images=fl + "/images", output=out, camera_file=fl + "/truth/camera.json",
                                    seams=out[:-4] + "_seams.gpkg", seams_method=seams, blend=blend, gains=gains))
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-res = {"placed": r.placed, "compositing_s": r.timings["compositing"], "peak_mb": peak}
+res = {"placed": r.placed, "compositing_s": r.timings["compositing"], "compositing_cpu_s": cpu["s"], "peak_mb": peak}
 if len(sys.argv) < 7:
     acc = raster_accuracy(out, fl + "/truth/orthophoto.tif")
     raw = seam_crossing(r.seams, fl)
@@ -46,7 +55,8 @@ if len(sys.argv) < 7:
 print(json.dumps(res))
 """
 
-METHODS = (("voronoi", "feather", "frame"), ("voronoi", "feather", "channels"), ("voronoi", "multiband", "channels"),
+METHODS = (("voronoi", "feather", "frame"), ("dp", "feather", "frame"), ("graphcut", "feather", "frame"),
+           ("voronoi", "feather", "channels"), ("voronoi", "multiband", "channels"),
            ("dp", "multiband", "channels"), ("graphcut", "feather", "channels"), ("graphcut", "multiband", "frame"),
            ("graphcut", "multiband", "channels"))
 
@@ -99,21 +109,23 @@ def main() -> None:
     cache = Path(a.cache)
     cache.mkdir(parents=True, exist_ok=True)
     if a.scale:
-        print(f"{'frames':>6} {'method':>20} {'compositing s':>13} {'peak MB':>8}")
+        print(f"{'frames':>6} {'method':>20} {'compositing s':>13} {'CPU s':>6} {'peak MB':>8}")
         for n in a.scale:
             d = flight(cache, 4, max(1, n // 4))
-            for seams, blend, gains in (("voronoi", "feather", "frame"), ("graphcut", "multiband", "channels")):
+            for seams, blend, gains in (("voronoi", "feather", "frame"), ("dp", "feather", "frame"),
+                                        ("graphcut", "multiband", "channels")):
                 r = _child(RUN, str(d), str(d / f"seams_{seams}.tif"), seams, blend, gains, "fast")
                 if "error" in r:
                     print(f"{n:>6} {seams + '+' + blend:>20} failed: {r['error']}")
                     continue
-                print(f"{r['placed']:>6} {seams + '+' + blend:>20} {r['compositing_s']:>13.1f} {r['peak_mb']:>8.0f}",
+                print(f"{r['placed']:>6} {seams + '+' + blend:>20} {r['compositing_s']:>13.1f} "
+                      f"{r['compositing_cpu_s']:>6.2f} {r['peak_mb']:>8.0f}",
                       flush=True)
         return
     town = {**TOWN, "seed": a.seed}
     d = flight(cache, 3, 10, "_seams_town" + ("" if a.seed == TOWN["seed"] else f"_{a.seed}"), **town)
     print(f"{'seams':>9} {'blend':>9} {'gains':>8} {'raised':>6} {'crossed':>7} {'share':>6} {'raw':>5} {'footpr.':>7} "
-          f"{'step':>5} {'floor':>5} {'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13}")
+          f"{'step':>5} {'floor':>5} {'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13} {'CPU s':>6}")
     for seams, blend, gains in METHODS:
         r = _child(RUN, str(d), str(d / f"seams_{seams}_{blend}_{gains}.tif"), seams, blend, gains)
         if "error" in r:
@@ -123,7 +135,8 @@ def main() -> None:
               f"{r['crossed'] / max(1, r['raised']):>6.2f} {r['raw_crossed'] / max(1, r['raw_raised']):>5.2f} "
               f"{r['footprint'] / max(1, r['raised']):>7.2f} "
               f"{r['colour']:>5.1f} {r['floor']:>5.1f} {r['uneven']:>8.1f} "
-              f"{r['relative_m']:>6.3f} {r['absolute_m']:>6.2f} {r['compositing_s']:>13.1f}", flush=True)
+              f"{r['relative_m']:>6.3f} {r['absolute_m']:>6.2f} {r['compositing_s']:>13.1f} {r['compositing_cpu_s']:>6.2f}",
+              flush=True)
     if a.png:
         picture(d, str(d / "seams_voronoi_feather_frame.tif"), str(d / "seams_graphcut_multiband_channels.tif"), a.png)
 
