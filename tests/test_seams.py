@@ -2,6 +2,7 @@
 import json
 import shutil
 
+import cv2
 import geopandas as gpd
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
+from uavmosaic.core.mosaic.seams import neighbour_pairs, pair_windows
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -37,6 +39,7 @@ def _run(town, out, seams, blend, gains, **kw):
 def runs(town, tmp_path_factory):
     out = tmp_path_factory.mktemp("town_out")
     res = {"voronoi": _run(town, out, "voronoi", "feather", "frame"),
+           "dp": _run(town, out, "dp", "feather", "frame"),
            "graphcut": _run(town, out, "graphcut", "multiband", "channels", dsm=str(out / "dsm.tif"))}
     out = {}
     for k, r in res.items():
@@ -49,9 +52,12 @@ def runs(town, tmp_path_factory):
 def test_graphcut_seams_cross_fewer_raised_objects(runs):
     _, old, _, _ = runs["voronoi"]
     _, new, _, _ = runs["graphcut"]
+    _, dp, _, _ = runs["dp"]
+    print(f"crossed: voronoi {old.crossed}/{old.raised}, dp {dp.crossed}/{dp.raised}, graphcut {new.crossed}/{new.raised}")
     assert old.raised >= 5, "the town must hold raised objects inside the mosaic"
-    assert new.raised == old.raised
+    assert new.raised == old.raised == dp.raised
     assert new.share < old.share
+    assert dp.share < old.share
     # measured 1 / 11 on Debian, 3 / 11 on PyPI (voronoi 7 / 11; the previous seams 2 / 11 on Debian);
     # issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
     assert new.share <= 0.3
@@ -152,6 +158,37 @@ def test_dsm_has_nodata_outside_coverage(runs):
         assert np.nanmax(np.abs(z)) < 20.0  # metres about the reference plane, not garbage
         c, rr = ~dsm.transform * (mos.bounds.left + 1.0, mos.bounds.top - 1.0)
         assert np.isnan(z[int(rr), int(c)])  # mosaic corner: outside every frame
+
+
+def test_pair_windows_are_each_pairs_border_box():
+    """The one-pass windows match each pair's border box found pair by pair."""
+    rng = np.random.default_rng(2)
+    labels = cv2.resize(rng.integers(-1, 6, (12, 16)).astype(np.uint8), (160, 120),
+                        interpolation=cv2.INTER_NEAREST).astype(np.int32) - 1
+    got = pair_windows(labels, 3)
+    assert sorted(got) == neighbour_pairs(labels)
+    for (i, j), win in got.items():
+        a, b = labels == i, labels == j
+        edge = np.zeros_like(a)
+        edge[:, :-1] |= a[:, :-1] & b[:, 1:] | b[:, :-1] & a[:, 1:]
+        edge[:, 1:] |= a[:, :-1] & b[:, 1:] | b[:, :-1] & a[:, 1:]
+        edge[:-1] |= a[:-1] & b[1:] | b[:-1] & a[1:]
+        edge[1:] |= a[:-1] & b[1:] | b[:-1] & a[1:]
+        rr, cc = np.nonzero(edge)
+        assert win == (max(0, rr.min() - 3), min(120, rr.max() + 4), max(0, cc.min() - 3), min(160, cc.max() + 4))
+
+
+def test_coarse_search_labels_stay_inside_their_frames(runs):
+    """The dp search runs on a coarser grid; its labels, repeated onto the seam grid, put every
+    cell inside the frame that owns it and leave no covered cell without an owner."""
+    r = runs["dp"][0]
+    gdf = gpd.read_file(r.seams)
+    with rasterio.open(r.output) as mos:
+        alpha = mos.read(4)
+    assert (alpha > 0).mean() > 0.5 and len(gdf) >= 10
+    v = runs["voronoi"][0]
+    with rasterio.open(v.output) as mos:
+        assert abs((alpha > 0).mean() - (mos.read(4) > 0).mean()) < 0.002  # same coverage: no holes, no rim lost
 
 
 def test_unknown_seam_method_is_refused(town, tmp_path):

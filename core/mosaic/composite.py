@@ -6,7 +6,7 @@ import logging
 import math
 import threading
 from collections import OrderedDict, deque
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Dict, Optional, Sequence
@@ -213,7 +213,7 @@ def _look(camera: Camera, fr: PlacedFrame, sg: SeamGrid, cache, rows: np.ndarray
 
 
 def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: Photometry,
-                method: str = "voronoi", options: SeamOptions = SeamOptions()) -> np.ndarray:
+                method: str = "voronoi", options: SeamOptions = SeamOptions(), workers: int = 1) -> np.ndarray:
     """Owner frame of every seam-grid pixel (-1 = none, see `seams`), the frames' colours compensated
     by `phot`. `graphcut` and `dp` search on a grid of at least `options.search_m` (buildings are
     metres wide; the cost falls with the square of the cell) and their labels are repeated onto the
@@ -221,8 +221,8 @@ def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, pho
     so memory stays flat) and the height above ground once over the grid: the search only slices them."""
     step = max(1, int(round(options.search_m / sg.low.gsd)))
     if SEAM_METHODS.get(method) is None or step == 1:
-        return _search(frames, camera, sg, phot, method, options)
-    coarse = _search(frames, camera, _coarser(frames, camera, sg, step), phot, method, options)
+        return _search(frames, camera, sg, phot, method, options, workers)
+    coarse = _search(frames, camera, _coarser(frames, camera, sg, step), phot, method, options, workers)
     labels = np.repeat(np.repeat(coarse, step, axis=0), step, axis=1)[:sg.low.rows, :sg.low.cols]
     # the coarse cells lie inside their frames (eroded outlines); the rim they leave goes to the nearest nadir
     rim = labels < 0
@@ -239,11 +239,12 @@ def _coarser(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, step: 
 
 
 def _search(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: Photometry, method: str,
-            options: SeamOptions) -> np.ndarray:
+            options: SeamOptions, workers: int = 1) -> np.ndarray:
     """seams.seam_labels on `sg`, with the frames' looks and the surface's height above ground."""
     low = sg.low
     looks = _SeamLooks(frames, camera, sg, phot)
     relief: dict = {}
+    lock = threading.Lock()
 
     def heights(k, r0, r1, c0, c1):
         sp = frames[k].surface
@@ -251,13 +252,14 @@ def _search(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: P
             return None
         hf = sp.heights
         key = (hf.x0, hf.y0, hf.cell, hf.z.shape, hf.z.tobytes())  # frames carry copies of one surface
-        if key not in relief:
-            yy, xx = np.mgrid[0:low.rows, 0:low.cols]
-            relief[key] = above_ground(hf).at(low.x0 + (xx + 0.5) * low.gsd,
-                                              low.y0 - (yy + 0.5) * low.gsd).astype(np.float32)
+        with lock:
+            if key not in relief:
+                yy, xx = np.mgrid[0:low.rows, 0:low.cols]
+                relief[key] = above_ground(hf).at(low.x0 + (xx + 0.5) * low.gsd,
+                                                  low.y0 - (yy + 0.5) * low.gsd).astype(np.float32)
         return relief[key][r0:r1, c0:c1]
 
-    return seam_grid(sg.frames, (low.rows, low.cols), method, looks.window, heights, options, low.gsd)
+    return seam_grid(sg.frames, (low.rows, low.cols), method, looks.window, heights, options, low.gsd, workers)
 
 
 class _SeamLooks:
@@ -267,12 +269,30 @@ class _SeamLooks:
                  size: int = 48) -> None:
         self.frames, self.camera, self.sg, self.phot, self.size = frames, camera, sg, phot, size
         self.decoded = _FrameCache(size=4, shrink=sg.f)
-        self.items: "OrderedDict[int, tuple]" = OrderedDict()
+        self.items: "OrderedDict[int, Future]" = OrderedDict()
+        self.lock = threading.Lock()
 
     def _look(self, k: int):
-        if k in self.items:
-            self.items.move_to_end(k)
-            return self.items[k]
+        """(top-left, colours) of frame k over its box; thread-safe, each frame sampled once while kept."""
+        with self.lock:
+            fut = self.items.get(k)
+            mine = fut is None
+            if mine:
+                fut = self.items[k] = Future()
+            else:
+                self.items.move_to_end(k)
+        if mine:
+            try:
+                fut.set_result(self._sampled(k))
+            except BaseException as e:
+                fut.set_exception(e)
+                raise
+            with self.lock:
+                while len(self.items) > self.size:
+                    self.items.popitem(last=False)
+        return fut.result()
+
+    def _sampled(self, k: int):
         sg, camera = self.sg, self.camera
         r0, r1, c0, c1 = sg.frames[k].box((sg.low.rows, sg.low.cols))
         fr = replace(self.frames[k], to_mosaic=sg.to_low @ self.frames[k].to_mosaic)
@@ -281,11 +301,7 @@ class _SeamLooks:
         sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
         px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,
                        borderMode=cv2.BORDER_REPLICATE)
-        look = ((r0, c0), np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32))
-        self.items[k] = look
-        if len(self.items) > self.size:
-            self.items.popitem(last=False)
-        return look
+        return (r0, c0), np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32)
 
     def window(self, k: int, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
         """Frame k's colours (a fresh float32 array) over seam-grid window [r0, r1) x [c0, c1); 0 off its box."""
@@ -404,7 +420,7 @@ def composite(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputGrid, p
     mon = as_monitor(monitor)
     sg = seam_grid_for(frames, camera, grid)
     phot = photometry_for(frames, camera, sg, gains)
-    labels, f = seam_labels(frames, camera, sg, phot, seams), sg.f
+    labels, f = seam_labels(frames, camera, sg, phot, seams, workers=max(1, workers)), sg.f
     mon.step(0.1)
     cache = _FrameCache(reduce=frame_reductions(frames, camera))
     profile = dict(driver="GTiff", width=grid.cols, height=grid.rows, count=4, dtype="uint8",

@@ -14,6 +14,7 @@ seams go around it and it is sampled from its most vertical view.
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
@@ -148,14 +149,15 @@ def pair_windows(labels: np.ndarray, band: int) -> Dict[Tuple[int, int], Tuple[i
 
 def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str, sample: Sampler,
                 heights: Optional[Heights] = None, options: SeamOptions = SeamOptions(),
-                cell_m: float = 0.25) -> np.ndarray:
+                cell_m: float = 0.25, workers: int = 1) -> np.ndarray:
     """Owner frame of every seam-grid pixel (-1 = none) by `method` (SEAM_METHODS); `cell_m` is the
-    seam-grid cell size, which turns the options' metres into pixels."""
+    seam-grid cell size, which turns the options' metres into pixels; `workers` threads look for
+    raised objects (`sample` and `heights` must then be thread-safe)."""
     factory = SEAM_METHODS.get(method)
     if factory is None:
         return nearest_labels(frames, shape, "centre")
     labels = nearest_labels(frames, shape, "nadir")
-    owners = raised_owners(frames, labels, sample, heights, options, cell_m)
+    owners = raised_owners(frames, labels, sample, heights, options, cell_m, workers)
     locked = owners >= 0
     labels[locked] = owners[locked]
     finder = factory()
@@ -166,7 +168,7 @@ def seam_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], method: str
 
 
 def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampler, heights: Optional[Heights],
-                  o: SeamOptions, cell_m: float = 0.25) -> np.ndarray:
+                  o: SeamOptions, cell_m: float = 0.25, workers: int = 1) -> np.ndarray:
     """Raised objects on the seam grid, each blob given whole to one frame (-1 elsewhere).
 
     A raised object leans differently in every frame, so where two neighbouring frames disagree in
@@ -176,18 +178,26 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
     least there) among those that cover all of it."""
     raised = np.zeros(labels.shape, bool)
     ks = _kernel(o.smooth_m, cell_m)
-    for (i, j), win in sorted(pair_windows(labels, _px(o.reach_m, cell_m)).items()):
+
+    def evidence(item):
+        (i, j), win = item
         cells = labels[win[0]:win[1], win[2]:win[3]]
         cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & ((cells == i) | (cells == j))
         if cov.sum() < 16:
-            continue
+            return win, None
         diff = np.linalg.norm(cv2.GaussianBlur(sample(i, *win) - sample(j, *win), (ks, ks), 0), axis=2)
-        raised[win[0]:win[1], win[2]:win[3]] |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
-        if heights is not None:
-            for k in (i, j):
-                h = heights(k, *win)
-                if h is not None:
-                    raised[win[0]:win[1], win[2]:win[3]] |= cov & (h > o.raised_m)
+        out = cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+        for k in (i, j) if heights is not None else ():
+            h = heights(k, *win)
+            if h is not None:
+                out |= cov & (h > o.raised_m)
+        return win, out
+
+    # the pairs are independent: threads share them (OpenCV and numpy release the GIL)
+    with ThreadPoolExecutor(max(1, workers)) as ex:
+        for win, found in ex.map(evidence, sorted(pair_windows(labels, _px(o.reach_m, cell_m)).items())):
+            if found is not None:
+                raised[win[0]:win[1], win[2]:win[3]] |= found
     return _blob_owners(frames, labels, raised, o, cell_m)
 
 
