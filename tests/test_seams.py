@@ -178,17 +178,32 @@ def test_pair_windows_are_each_pairs_border_box():
         assert win == (max(0, rr.min() - 3), min(120, rr.max() + 4), max(0, cc.min() - 3), min(160, cc.max() + 4))
 
 
-def test_coarse_search_labels_stay_inside_their_frames(runs):
-    """The dp search runs on a coarser grid; its labels, repeated onto the seam grid, put every
-    cell inside the frame that owns it and leave no covered cell without an owner."""
-    r = runs["dp"][0]
-    gdf = gpd.read_file(r.seams)
-    with rasterio.open(r.output) as mos:
-        alpha = mos.read(4)
-    assert (alpha > 0).mean() > 0.5 and len(gdf) >= 10
-    v = runs["voronoi"][0]
-    with rasterio.open(v.output) as mos:
-        assert abs((alpha > 0).mean() - (mos.read(4) > 0).mean()) < 0.002  # same coverage: no holes, no rim lost
+def test_coarse_search_labels_stay_inside_their_frames(tmp_path):
+    """dp searched on a grid three times coarser than the seam grid: the labels repeated onto the
+    seam grid cover every cell voronoi covers and put each cell inside the frame that owns it."""
+    from uavmosaic.core.camera.model import Camera
+    from uavmosaic.core.mosaic.composite import OutputGrid, PlacedFrame, seam_grid_for, seam_labels
+    from uavmosaic.core.mosaic.gains import Photometry
+    from uavmosaic.core.mosaic.seams import SeamOptions, poly_mask
+
+    rng = np.random.default_rng(4)
+    scene = cv2.GaussianBlur(rng.uniform(0, 255, (700, 900, 3)).astype(np.float32), (0, 0), 3)
+    cam = Camera(320, 240, 300.0, 300.0, 160.0, 120.0)
+    frames = []
+    for k, (x, y) in enumerate([(0, 0), (200, 0), (400, 0), (0, 150), (200, 150), (400, 150)]):
+        path = str(tmp_path / f"f{k}.jpg")
+        cv2.imwrite(path, scene[y + 40:y + 280, x + 40:x + 360].astype(np.uint8))
+        frames.append(PlacedFrame(k, path, np.array([[1.0, 0, x], [0, 1, y], [0, 0, 1]])))
+    grid = OutputGrid(0.0, 0.0, 0.1, 720, 400)
+    sg = seam_grid_for(frames, cam, grid)
+    phot = Photometry.scalar(np.ones(len(frames)))
+    vor = seam_labels(frames, cam, sg, phot, "voronoi")
+    got = seam_labels(frames, cam, sg, phot, "dp", SeamOptions(search_m=3 * sg.low.gsd))
+    assert np.array_equal(got >= 0, vor >= 0)  # no holes, no rim lost, nothing outside the coverage
+    for k, fr in enumerate(sg.frames):
+        inside = poly_mask(fr.outline, 0, got.shape[0], 0, got.shape[1], erode=False)
+        assert inside[got == k].all()
+    assert len(np.unique(got[got >= 0])) == len(frames)
 
 
 def test_unknown_seam_method_is_refused(town, tmp_path):
