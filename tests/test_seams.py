@@ -53,7 +53,8 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     _, old, _, _ = runs["voronoi"]
     _, new, _, _ = runs["graphcut"]
     _, dp, _, _ = runs["dp"]
-    print(f"crossed: voronoi {old.crossed}/{old.raised}, dp {dp.crossed}/{dp.raised}, graphcut {new.crossed}/{new.raised}")
+    print(f"crossed: voronoi {old.crossed}/{old.raised}, dp {dp.crossed}/{dp.raised}, "
+          f"graphcut {new.crossed}/{new.raised}")
     assert old.raised >= 5, "the town must hold raised objects inside the mosaic"
     assert new.raised == old.raised == dp.raised
     assert new.share < old.share
