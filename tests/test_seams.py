@@ -59,7 +59,7 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     assert new.raised == old.raised == dp.raised
     assert new.share < old.share
     assert dp.share < old.share
-    # measured 1 / 11 on Debian, 3 / 11 on PyPI (voronoi 7 / 11; the previous seams 2 / 11 on Debian);
+    # measured 1 / 11 on Debian, 3 / 11 on PyPI, dp 2 / 11 on both (voronoi 7 / 11; previous seams 2 / 11, Debian);
     # issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
     assert new.share <= 0.3
 
