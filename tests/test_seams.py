@@ -2,6 +2,7 @@
 import json
 import shutil
 
+import cv2
 import geopandas as gpd
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
+from uavmosaic.core.mosaic.seams import neighbour_pairs, pair_windows
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -37,6 +39,7 @@ def _run(town, out, seams, blend, gains, **kw):
 def runs(town, tmp_path_factory):
     out = tmp_path_factory.mktemp("town_out")
     res = {"voronoi": _run(town, out, "voronoi", "feather", "frame"),
+           "dp": _run(town, out, "dp", "feather", "frame"),
            "graphcut": _run(town, out, "graphcut", "multiband", "channels", dsm=str(out / "dsm.tif"))}
     out = {}
     for k, r in res.items():
@@ -49,10 +52,14 @@ def runs(town, tmp_path_factory):
 def test_graphcut_seams_cross_fewer_raised_objects(runs):
     _, old, _, _ = runs["voronoi"]
     _, new, _, _ = runs["graphcut"]
+    _, dp, _, _ = runs["dp"]
+    print(f"crossed: voronoi {old.crossed}/{old.raised}, dp {dp.crossed}/{dp.raised}, "
+          f"graphcut {new.crossed}/{new.raised}")
     assert old.raised >= 5, "the town must hold raised objects inside the mosaic"
-    assert new.raised == old.raised
+    assert new.raised == old.raised == dp.raised
     assert new.share < old.share
-    # measured 1 / 11 on Debian, 3 / 11 on PyPI (voronoi 7 / 11; the previous seams 2 / 11 on Debian);
+    assert dp.share < old.share
+    # measured 1 / 11 on Debian, 3 / 11 on PyPI, dp 2 / 11 on both (voronoi 7 / 11; previous seams 2 / 11, Debian);
     # issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
     assert new.share <= 0.3
 
@@ -152,6 +159,52 @@ def test_dsm_has_nodata_outside_coverage(runs):
         assert np.nanmax(np.abs(z)) < 20.0  # metres about the reference plane, not garbage
         c, rr = ~dsm.transform * (mos.bounds.left + 1.0, mos.bounds.top - 1.0)
         assert np.isnan(z[int(rr), int(c)])  # mosaic corner: outside every frame
+
+
+def test_pair_windows_are_each_pairs_border_box():
+    """The one-pass windows match each pair's border box found pair by pair."""
+    rng = np.random.default_rng(2)
+    labels = cv2.resize(rng.integers(-1, 6, (12, 16)).astype(np.uint8), (160, 120),
+                        interpolation=cv2.INTER_NEAREST).astype(np.int32) - 1
+    got = pair_windows(labels, 3)
+    assert sorted(got) == neighbour_pairs(labels)
+    for (i, j), win in got.items():
+        a, b = labels == i, labels == j
+        edge = np.zeros_like(a)
+        edge[:, :-1] |= a[:, :-1] & b[:, 1:] | b[:, :-1] & a[:, 1:]
+        edge[:, 1:] |= a[:, :-1] & b[:, 1:] | b[:, :-1] & a[:, 1:]
+        edge[:-1] |= a[:-1] & b[1:] | b[:-1] & a[1:]
+        edge[1:] |= a[:-1] & b[1:] | b[:-1] & a[1:]
+        rr, cc = np.nonzero(edge)
+        assert win == (max(0, rr.min() - 3), min(120, rr.max() + 4), max(0, cc.min() - 3), min(160, cc.max() + 4))
+
+
+def test_coarse_search_labels_stay_inside_their_frames(tmp_path):
+    """dp searched on a grid three times coarser than the seam grid: the labels repeated onto the
+    seam grid cover every cell voronoi covers and put each cell inside the frame that owns it."""
+    from uavmosaic.core.camera.model import Camera
+    from uavmosaic.core.mosaic.composite import OutputGrid, PlacedFrame, seam_grid_for, seam_labels
+    from uavmosaic.core.mosaic.gains import Photometry
+    from uavmosaic.core.mosaic.seams import SeamOptions, poly_mask
+
+    rng = np.random.default_rng(4)
+    scene = cv2.GaussianBlur(rng.uniform(0, 255, (700, 900, 3)).astype(np.float32), (0, 0), 3)
+    cam = Camera(320, 240, 300.0, 300.0, 160.0, 120.0)
+    frames = []
+    for k, (x, y) in enumerate([(0, 0), (200, 0), (400, 0), (0, 150), (200, 150), (400, 150)]):
+        path = str(tmp_path / f"f{k}.jpg")
+        cv2.imwrite(path, scene[y + 40:y + 280, x + 40:x + 360].astype(np.uint8))
+        frames.append(PlacedFrame(k, path, np.array([[1.0, 0, x], [0, 1, y], [0, 0, 1]])))
+    grid = OutputGrid(0.0, 0.0, 0.1, 720, 400)
+    sg = seam_grid_for(frames, cam, grid)
+    phot = Photometry.scalar(np.ones(len(frames)))
+    vor = seam_labels(frames, cam, sg, phot, "voronoi")
+    got = seam_labels(frames, cam, sg, phot, "dp", SeamOptions(search_m=3 * sg.low.gsd))
+    assert np.array_equal(got >= 0, vor >= 0)  # no holes, no rim lost, nothing outside the coverage
+    for k, fr in enumerate(sg.frames):
+        inside = poly_mask(fr.outline, 0, got.shape[0], 0, got.shape[1], erode=False)
+        assert inside[got == k].all()
+    assert len(np.unique(got[got >= 0])) == len(frames)
 
 
 def test_unknown_seam_method_is_refused(town, tmp_path):
