@@ -2,6 +2,7 @@
 Lowe's ratio test, RANSAC model fit, depth-disparity filter and pairwise confidence."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import List, Optional, Sequence, Set, Tuple
 
@@ -74,6 +75,31 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     return sorted(pairs)
 
 
+def prior_to_ground(xy: Optional[np.ndarray], height: Optional[float], yaw_deg: Optional[float],
+                    fx: float, cx: float, cy: float) -> Optional[np.ndarray]:
+    """Undistorted pixels -> ground metres at nadir from the recorded GPS, height and yaw (the image
+    top heading `yaw_deg`), None when one of them is missing."""
+    if xy is None or not height or yaw_deg is None:
+        return None
+    h, s = math.radians(yaw_deg), height / fx
+    return np.array([[s * math.cos(h), -s * math.sin(h), s * (math.sin(h) * cy - math.cos(h) * cx) + xy[0]],
+                     [-s * math.sin(h), -s * math.cos(h), s * (math.sin(h) * cx + math.cos(h) * cy) + xy[1]],
+                     [0.0, 0.0, 1.0]])
+
+
+def overlap_query(points: np.ndarray, j_to_i: Optional[np.ndarray], size: Tuple[int, int], margin_px: float
+                  ) -> Optional[np.ndarray]:
+    """Indices of frame j's points predicted (by the GPS prior `j_to_i`) to fall inside frame i of
+    `size` (w, h) widened by `margin_px`: only they can match, so only they are searched (guided
+    matching). None (search all) without a prior."""
+    if j_to_i is None:
+        return None
+    p = transforms.apply(j_to_i, points)
+    w, h = size
+    inside = (p[:, 0] > -margin_px) & (p[:, 0] < w + margin_px) & (p[:, 1] > -margin_px) & (p[:, 1] < h + margin_px)
+    return np.flatnonzero(inside)
+
+
 def _descriptors(f: Features, method: str) -> np.ndarray:
     """Descriptors as the matcher wants them: bytes for binary ones, float32 for FLANN."""
     return np.ascontiguousarray(f.descriptors if FEATURES.get(method).binary else np.float32(f.descriptors))
@@ -114,20 +140,24 @@ def build_index(f: Features, method: str) -> DescriptorIndex:
 
 
 def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, index=None,
-               centre=None) -> Optional[PairMatch]:
+               centre=None, query: Optional[np.ndarray] = None) -> Optional[PairMatch]:
     """Ratio-test matches j -> i, RANSAC, disparity filter; None when the pair is not verified.
 
     `index` is `build_index(fi, ...)` when the caller reuses it over several pairs of frame i.
     `centre` is the principal point (undistorted pixels); with the disparity filter on, matches
-    explained as parallax of raised objects do not lower the confidence (see `disparity`)."""
+    explained as parallax of raised objects do not lower the confidence (see `disparity`).
+    `query` (indices of fj's points, from `overlap_query`) limits the search to them."""
     if len(fi.points) < cfg.min_inliers or len(fj.points) < cfg.min_inliers:
         return None
+    query = np.arange(len(fj.points)) if query is None else query
+    if len(query) < cfg.min_inliers:
+        return None
     index = index if index is not None else build_index(fi, cfg.method)
-    nearest, dist = index.knn2(_descriptors(fj, cfg.method))
+    nearest, dist = index.knn2(np.ascontiguousarray(_descriptors(fj, cfg.method)[query]))
     good = np.flatnonzero(dist[:, 0] < cfg.ratio * dist[:, 1])
     if len(good) < cfg.min_inliers:
         return None
-    src = fj.points[good]
+    src = fj.points[query[good]]
     dst = fi.points[nearest[good, 0]]
     scale = 1.0 / fi.scale
     thresh = cfg.ransac_px * scale

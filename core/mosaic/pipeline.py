@@ -21,7 +21,7 @@ from .cluster import ThreadMapper, open_mapper, parse_scheduler
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
-from .matching import PairMatch, build_index, candidate_pairs, match_pair
+from .matching import PairMatch, build_index, candidate_pairs, match_pair, overlap_query, prior_to_ground
 from .report import run_report
 from .tiles import composite_tiled
 from .solve import FrameGcp, Solution, gcp_observations, gcp_residuals, place_frames
@@ -30,6 +30,7 @@ from ..progress import Monitor, as_monitor
 log = logging.getLogger(__name__)
 
 TILTED_DEG = 5.0  # frames further off nadir (XMP) have their pairs verified with a homography
+GUIDE_MARGIN = 0.1  # share of the frame diagonal searched beyond the GPS-predicted overlap (overlap_margin_px)
 
 
 @dataclass
@@ -68,12 +69,15 @@ def _extract_one(job) -> Features:
 
 def _match_group(job) -> List[Optional[PairMatch]]:
     """Verified pairs of frame i with its candidates (a mapper task): its descriptor index built once.
-    job = (i, [j...], features of i, [features of j...], [MatchConfig per j], method, principal point)."""
-    i, js, fi, fjs, cfgs, method, centre = job
+    job = (i, [j...], features of i, [features of j...], [MatchConfig per j], method, principal point,
+    [GPS prior j -> i or None per j], frame size, margin in pixels): the prior limits each search to
+    the predicted overlap."""
+    i, js, fi, fjs, cfgs, method, centre, priors, size, margin = job
     index = build_index(fi, method) if len(fi.points) else None
     if index is None:
         return [None] * len(js)
-    return [match_pair(i, j, fi, fj, c, index, centre) for j, fj, c in zip(js, fjs, cfgs)]
+    return [match_pair(i, j, fi, fj, c, index, centre, overlap_query(fj.points, prior, size, margin))
+            for j, fj, c, prior in zip(js, fjs, cfgs, priors)]
 
 
 def read_survey(cfg: MosaicConfig, paths: Optional[Sequence[str]] = None
@@ -165,9 +169,34 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     for i, j in pairs_idx:
         groups.setdefault(i, []).append(j)
     handle = _handles(feats, sorted({k for i, js in groups.items() for k in (i, *js)}), mapper)
+    prior = pair_priors(cfg, frames, cam)
+    margin = overlap_margin_px(cfg, frames, cam)
     jobs = [(i, js, handle[i], [handle[j] for j in js], [tilted_cfg if tilted[i] or tilted[j] else mcfg for j in js],
-             cfg.method, (cam.cx, cam.cy)) for i, js in sorted(groups.items())]
+             cfg.method, (cam.cx, cam.cy), [prior(i, j) for j in js], (cam.width, cam.height), margin)
+            for i, js in sorted(groups.items())]
     return [p for grp in mapper.map(_match_group, jobs, mon) for p in grp if p is not None]
+
+
+def pair_priors(cfg: MosaicConfig, frames: List[Frame], cam: Camera):
+    """prior(i, j): frame j's pixels -> frame i's from the recorded GPS, height and yaw (None when
+    either frame lacks one, or the GPS is not used)."""
+    ground = [prior_to_ground(f.xy, f.height, f.meta.yaw, cam.fx, cam.cx, cam.cy) if cfg.use_gps else None
+              for f in frames]
+
+    def prior(i: int, j: int) -> Optional[np.ndarray]:
+        if ground[i] is None or ground[j] is None:
+            return None
+        return np.linalg.solve(ground[i], ground[j])
+    return prior
+
+
+def overlap_margin_px(cfg: MosaicConfig, frames: List[Frame], cam: Camera) -> float:
+    """How far (frame pixels) a match may lie outside the GPS-predicted overlap: three sigmas of the
+    two positions' difference, plus a tenth of the frame diagonal for the errors of the recorded yaw
+    (5.7 degrees at the far corner), tilt and height."""
+    heights = [f.height for f in frames if f.height]
+    metres_per_px = (np.median(heights) if heights else 1.0) / cam.fx
+    return 3.0 * np.sqrt(2.0) * cfg.gps_sigma_m / metres_per_px + GUIDE_MARGIN * np.hypot(cam.width, cam.height)
 
 
 def _handles(feats, used: List[int], mapper) -> Dict[int, object]:
