@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Optional
+from typing import Optional, Tuple
 
 import cv2
 import numpy as np
@@ -71,16 +71,35 @@ def read_rgb(path: str, reduce: int = 1) -> np.ndarray:
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
 
 
+REDUCED_GRAY = {1: cv2.IMREAD_GRAYSCALE, 2: cv2.IMREAD_REDUCED_GRAYSCALE_2, 4: cv2.IMREAD_REDUCED_GRAYSCALE_4,
+                8: cv2.IMREAD_REDUCED_GRAYSCALE_8}
+
+
+def read_gray(path: str, camera: Camera, megapixels: float) -> Tuple[np.ndarray, int, float]:
+    """Grey pixels of a photo decoded at 1/reduce of its size, reduce (1, 2, 4 or 8: the largest
+    within the shrink to `megapixels`, so a 20 MP photo is decoded at 1/4 in the DCT rather than in
+    full) and the working scale of the full photo."""
+    s = working_scale(camera.width, camera.height, megapixels)
+    reduce = decode_factor(1.0 / s)
+    img = cv2.imread(path, REDUCED_GRAY[reduce])
+    if img is not None and (img.shape[1], img.shape[0]) != (-(-camera.width // reduce), -(-camera.height // reduce)):
+        reduce, img = 1, cv2.imread(path, cv2.IMREAD_GRAYSCALE)  # not the camera's size: scaled from its own
+    if img is None:
+        raise FileFormatError(f"{path}: cannot be decoded as an image")
+    if reduce == 1:
+        s = working_scale(img.shape[1], img.shape[0], megapixels)
+    return img, reduce, s
+
+
 def extract(path: str, camera: Camera, method: str = "sift", megapixels: float = 0.6,
             max_keypoints: int = 2000) -> Features:
     """Detect and describe features of one photo at the working resolution."""
-    img = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
-    if img is None:
-        raise FileFormatError(f"{path}: cannot be decoded as an image")
-    s = working_scale(img.shape[1], img.shape[0], megapixels)
-    small = cv2.resize(img, None, fx=s, fy=s, interpolation=cv2.INTER_AREA) if s < 1 else img
+    img, reduce, s = read_gray(path, camera, megapixels)
+    k = s * reduce  # decoded pixels -> working pixels
+    small = cv2.resize(img, None, fx=k, fy=k, interpolation=cv2.INTER_AREA) if k < 1 else img
     sharpness = float(cv2.meanStdDev(cv2.Laplacian(small, cv2.CV_32F))[1][0, 0] ** 2)  # its variance, in one pass
-    thumb = cv2.GaussianBlur(cv2.resize(img, None, fx=THUMB, fy=THUMB, interpolation=cv2.INTER_AREA), (0, 0), 1.5)
+    t = THUMB * reduce
+    thumb = cv2.GaussianBlur(cv2.resize(img, None, fx=t, fy=t, interpolation=cv2.INTER_AREA), (0, 0), 1.5)
     det = detector(method, 3 * max_keypoints)
     kps, desc = det.detectAndCompute(small, None)
     if desc is None or not kps:
