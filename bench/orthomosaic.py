@@ -13,6 +13,7 @@ import argparse
 import functools
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -65,9 +66,10 @@ kw = json.loads(sys.argv[4]) if len(sys.argv) > 4 else {}
 t = time.perf_counter()
 r = build_orthomosaic(MosaicConfig(images=images, output=out, camera_file=flight + "/truth/camera.json", **kw))
 dt = time.perf_counter() - t
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before the evaluation's own arrays
+use = resource.getrusage(resource.RUSAGE_SELF)
+peak, cpu = use.ru_maxrss / 1024, use.ru_utime + use.ru_stime  # before the evaluation's own arrays and CPU
 acc = evaluate_mosaic(r.report, flight)
-print(json.dumps({"seconds": dt, "placed": r.placed, "timings": r.timings,
+print(json.dumps({"seconds": dt, "cpu_s": cpu, "placed": r.placed, "timings": r.timings,
                   "peak_mb": peak, "relative_gsd": acc.relative_rmse_gsd, "absolute_m": acc.absolute_rmse_m,
                   "gps_only_m": acc.gps_only_rmse_m}))
 """
@@ -81,8 +83,9 @@ imgs = [cv2.imread(f) for f in files]
 st = cv2.Stitcher_create(cv2.Stitcher_SCANS)
 status, pano = st.stitch(imgs)
 dt = time.perf_counter() - t
-print(json.dumps({"seconds": dt, "status": int(status), "frames": len(files),
-                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+use = resource.getrusage(resource.RUSAGE_SELF)
+print(json.dumps({"seconds": dt, "status": int(status), "frames": len(files), "cpu_s": use.ru_utime + use.ru_stime,
+                  "peak_mb": use.ru_maxrss / 1024}))
 """
 
 
@@ -95,8 +98,13 @@ def flight(cache: Path, lines: int, per_line: int, name: str = "", **scene) -> P
     return d
 
 
+def _children_cpu() -> float:
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
 def through_qgis(flight_dir: Path, images: Path, repeats: int) -> list:
-    """Wall seconds of `qgis_process run uavmosaic:build_orthomosaic` (startup included), `repeats` times."""
+    """(wall, CPU) seconds of `qgis_process run uavmosaic:build_orthomosaic` (startup included), `repeats` times."""
     work = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-qgis-"))
     (work / "runtime").mkdir(mode=0o700)
     env = {**os.environ, "QGIS_PLUGINPATH": _package_path(), "QGIS_CUSTOM_CONFIG_PATH": str(work / "profile"),
@@ -104,11 +112,11 @@ def through_qgis(flight_dir: Path, images: Path, repeats: int) -> list:
     subprocess.run([QGIS_PROCESS, "plugins", "enable", "uavmosaic"], env=env, check=True, capture_output=True)
     times = []
     for k in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), _children_cpu()
         done = subprocess.run([QGIS_PROCESS, "run", "uavmosaic:build_orthomosaic", "--", f"INPUT={images}",
                                f"CAMERA={flight_dir / 'truth' / 'camera.json'}", f"OUTPUT={work / f'q{k}.tif'}"],
                               env=env, capture_output=True, text=True)
-        times.append(time.perf_counter() - t if done.returncode == 0 else float("nan"))
+        times.append((time.perf_counter() - t, _children_cpu() - c) if done.returncode == 0 else (float("nan"),) * 2)
         if done.returncode != 0:
             print("qgis_process failed: " + (done.stderr.strip().splitlines() or ["?"])[-1])
     return times
@@ -117,7 +125,8 @@ def through_qgis(flight_dir: Path, images: Path, repeats: int) -> list:
 def scale(cache: Path, counts: list, size: tuple) -> None:
     """Time and peak memory from the smallest to the largest survey: 10 lines of n / 10 photos of `size`."""
     print(f"scale: 10 lines, photos {size[0]}x{size[1]}, no water; each run a fresh process")
-    print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'s/frame':>8} {'x first':>8} {'peak MB':>8}  stages (s)")
+    print(f"{'frames':>7} {'seconds':>8} {'frames/s':>9} {'s/frame':>8} {'x first':>8} {'CPU s/frame':>11} "
+          f"{'peak MB':>8}  stages (s)")
     first = None
     for n in counts:
         d = flight(cache, 10, max(1, n // 10), f"_{size[0]}x{size[1]}", width=size[0], height=size[1])
@@ -129,7 +138,7 @@ def scale(cache: Path, counts: list, size: tuple) -> None:
         first = first or per
         stages = ", ".join(f"{k} {v:.1f}" for k, v in r["timings"].items())
         print(f"{r['placed']:>7} {r['seconds']:>8.1f} {1 / per:>9.2f} {per:>8.3f} {per / first:>8.2f} "
-              f"{r['peak_mb']:>8.0f}  {stages}", flush=True)
+              f"{r['cpu_s'] / r['placed']:>11.3f} {r['peak_mb']:>8.0f}  {stages}", flush=True)
 
 
 def parallax(cache: Path) -> None:
@@ -181,13 +190,14 @@ def main() -> None:
         sys.exit(f"build_orthomosaic failed: {ours['error']}")
     fps = ours["placed"] / ours["seconds"]
     print(f"build_orthomosaic: {ours['placed']} frames 1600x1200 in {ours['seconds']:.1f} s = {fps:.2f} frames/s, "
-          f"peak {ours['peak_mb']:.0f} MB")
+          f"CPU {ours['cpu_s']:.1f} s, peak {ours['peak_mb']:.0f} MB")
     print("  stages (s): " + ", ".join(f"{k} {v:.1f}" for k, v in ours["timings"].items()))
     print(f"  accuracy: relative {ours['relative_gsd']:.2f} GSD, absolute {ours['absolute_m']:.2f} m "
           f"(GPS only {ours['gps_only_m']:.2f} m)")
     qgis = through_qgis(d, subset, a.qgis) if a.qgis else []
-    for k, q in enumerate(qgis):
-        print(f"qgis_process run {k + 1}: {a.frames} frames in {q:.1f} s = {a.frames / q:.2f} photos/s (startup included)")
+    for k, (q, cpu) in enumerate(qgis):
+        print(f"qgis_process run {k + 1}: {a.frames} frames in {q:.1f} s = {a.frames / q:.2f} photos/s, CPU {cpu:.1f} s "
+              "(startup included)")
     if a.no_stitcher:
         return
     st = _child(STITCHER, str(subset))
@@ -197,10 +207,11 @@ def main() -> None:
     sfps = st["frames"] / st["seconds"]
     ok = "ok" if st["status"] == 0 else f"status {st['status']} (no panorama)"
     print(f"cv2.Stitcher (SCANS): {st['frames']} frames in {st['seconds']:.1f} s = {sfps:.2f} frames/s, "
-          f"peak {st['peak_mb']:.0f} MB, {ok}")
-    print(f"throughput ratio ours / stitcher: {fps / sfps:.2f}x")
+          f"CPU {st['cpu_s']:.1f} s, peak {st['peak_mb']:.0f} MB, {ok}")
+    print(f"throughput ratio ours / stitcher: {fps / sfps:.2f}x (CPU {st['cpu_s']:.1f} s against {ours['cpu_s']:.1f} s: "
+          f"{st['cpu_s'] / ours['cpu_s']:.2f}x)")
     if qgis:
-        best = min(qgis)
+        best = min(q for q, _ in qgis)
         print(f"throughput ratio qgis_process (best of {len(qgis)}) / stitcher: {st['seconds'] / best:.2f}x")
 
 
