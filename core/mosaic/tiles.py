@@ -96,6 +96,9 @@ def write_tile(job: Tuple[Tile, TileInputs]) -> Tile:
     win = Window(tile.c0, tile.r0, tile.c1 - tile.c0, tile.r1 - tile.r0)
     profile = mosaic_profile(ins.grid, ins.crs_wkt, int(win.width), int(win.height),
                              window_transform(win, ins.grid.affine))
+    # a tile is read once, here: left uncompressed, the mosaic is deflated once (by _assemble) rather
+    # than deflated on the worker, inflated and deflated again
+    profile = {k: v for k, v in profile.items() if k not in ("predictor", "zlevel")} | {"compress": "none"}
     with rasterio.Env(GDAL_CACHEMAX=GDAL_CACHE_BYTES), atomic_path(tile.path) as tmp:
         with rasterio.open(tmp, "w", **profile) as dst:
             dst.write(out)
