@@ -424,6 +424,11 @@ def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn
     return _State(q, zn, z_pair, z_prior, theta, N)
 
 
+def _finite(state: _State) -> bool:
+    """Whether a solve ended on finite poses (and camera parameters)."""
+    return bool(np.all(np.isfinite(state.q)) and (state.theta is None or np.all(np.isfinite(state.theta))))
+
+
 def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     """Standard deviations of the camera parameters from the last normal matrix (unit weight)."""
     n = state.normal.shape[0]
@@ -443,7 +448,7 @@ def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations
     returned holds the matches kept (all of them when it falls back)."""
     full = pb
     state = _solve_poses(pb, start.q, iterations, lens=lens)
-    if np.all(np.isfinite(state.theta)) and np.all(np.isfinite(state.q)):
+    if _finite(state):
         off = np.linalg.norm(pb.with_camera(lens.camera(state.theta)).pair_res(state.q, state.q, state.z_pair), axis=1)
         keep = off <= OUTLIER_REL * max(pb.camera.width, pb.camera.height) / pb.match_sigma_px
         if not keep.all() and keep.sum() >= 0.5 * keep.size:
@@ -454,12 +459,12 @@ def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations
     cost0 = _robust_cost(pb.pair_res(start.q, start.q, start.z_pair), pb.robust_scale)
     solved = pb.with_camera(lens.camera(state.theta))
     cost1 = _robust_cost(solved.pair_res(state.q, state.q, state.z_pair), pb.robust_scale)
-    finite = np.all(np.isfinite(state.theta)) and np.all(np.isfinite(state.q))
+    finite = _finite(state)
     sig = _theta_sigmas(state, len(state.theta)) if finite else np.full(len(state.theta), np.nan)
     named = dict(zip(lens.free, sig))
     f_rel = named.get("f", 0.0) / math.sqrt(pb.camera.fx * pb.camera.fy)
     why = ""
-    if not np.all(np.isfinite(state.theta)) or not np.all(np.isfinite(sig)):
+    if not finite or not np.all(np.isfinite(sig)):
         why = "the camera solve diverged"
     elif cost1 > ACCEPT_GAIN * cost0:
         why = f"it did not lower the residuals clearly (robust cost {cost0:.0f} -> {cost1:.0f})"

@@ -184,8 +184,10 @@ def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens:
                                            ground_points=ground, ground_sigma_m=2.0 * cfg.gcp_sigma_m,
                                            lens_known=cfg.camera_file is not None)
     if not all(np.isfinite(W).all() for W in sol.transforms.values()):
-        log.warning("the pose adjustment of frames %s diverged (is the camera's focal length right?): they keep "
-                    "their planar placement", ", ".join(frames[k].name for k in sorted(planar)[:3]) + " ...")
+        names = [frames[k].name for k in sorted(planar)]
+        more = f" and {len(names) - 3} more" if len(names) > 3 else ""
+        log.warning("the pose adjustment of frames %s%s diverged (is the camera's focal length right?): they keep "
+                    "their planar placement", ", ".join(names[:3]), more)
         if lens.model is not None:
             lens.calibration, lens.model = calibration, None
         return planar
