@@ -182,9 +182,10 @@ def per_km(label: str, result, gpkg: str) -> None:
 
 
 def reference_feature() -> str:
-    from uavmosaic.core.registry import FEATURES
+    """The reference keypoints a user gets by default (the same on both stacks)."""
+    from uavmosaic.core.navigation.tracking import TrackConfig
 
-    return "akaze" if "akaze" in FEATURES.available() else "sift"
+    return TrackConfig.reference_feature
 
 
 def run(label: str, **kw):

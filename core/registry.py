@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Dict, Generic, Iterator, Optional, Tuple, TypeVar
 
+import numpy as np
+
 from .errors import InputError, MissingDependencyError
 
 T = TypeVar("T")
@@ -67,7 +69,8 @@ class Registry(Generic[T]):
 @dataclass(frozen=True)
 class FeatureKind:
     """An OpenCV detector/descriptor: a factory taking (max keypoints, options), the descriptor norm
-    name, whether descriptors are binary, and a typical match-distance threshold for that norm."""
+    name, whether descriptors are binary, a typical match-distance threshold for that norm, and the
+    detector's own bias of keypoint positions (px, both axes; see `points`)."""
 
     factory: str
     norm: str
@@ -75,6 +78,7 @@ class FeatureKind:
     max_distance: float
     options: Tuple[Tuple[str, object], ...] = ()
     count_option: Optional[str] = "nfeatures"
+    position_bias: float = 0.0
 
     def create(self, max_keypoints: int, **options):
         """The OpenCV detector, with `max_keypoints` (where the detector takes it) and overrides."""
@@ -85,6 +89,20 @@ class FeatureKind:
             kwargs[self.count_option] = int(max_keypoints)
         kwargs.update(options)
         return getattr(cv2, self.factory)(**kwargs)
+
+    def points(self, keypoints) -> np.ndarray:
+        """Keypoint positions (N, 2) in pixel-centre coordinates, float64, the detector's bias removed.
+
+        OpenCV's SIFT doubles the image first (octave -1, bilinear) and halves the positions found
+        there, which puts every keypoint a quarter pixel right of and below the feature on both
+        OpenCV 4 and 5. Between frames of one heading that cancels; between opposite flight lines,
+        or against a north-up reference map, it does not.
+        """
+        import cv2
+
+        if not keypoints:
+            return np.zeros((0, 2))
+        return cv2.KeyPoint_convert(keypoints).astype(np.float64) - self.position_bias
 
     @property
     def cv_norm(self) -> int:
@@ -104,7 +122,7 @@ def _has_cv(factory: str) -> Callable[[], str]:
 
 
 FEATURES: Registry[FeatureKind] = Registry("feature method", "sift")
-FEATURES.add("sift", FeatureKind("SIFT_create", "NORM_L2", False, 300.0), _has_cv("SIFT_create"),
+FEATURES.add("sift", FeatureKind("SIFT_create", "NORM_L2", False, 300.0, position_bias=0.25), _has_cv("SIFT_create"),
              "SIFT (papers 000, 004): scale and rotation invariant, the most accurate")
 FEATURES.add("orb", FeatureKind("ORB_create", "NORM_HAMMING", True, 64.0, (("fastThreshold", 10),)),
              _has_cv("ORB_create"), "ORB (paper 003): binary, fastest")

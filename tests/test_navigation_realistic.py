@@ -10,11 +10,9 @@ from uavmosaic.core.errors import InputError
 from uavmosaic.core.io.raster import DemSampler, open_georaster
 from uavmosaic.core.navigation.attitude import attitude_estimates
 from uavmosaic.core.navigation.tracking import TrackConfig, track_flight
-from uavmosaic.core.registry import FEATURES
 from uavmosaic.core.simulation.dem import DemError, perturbed_dem
 from uavmosaic.core.simulation.reference import ReferenceLook, independent_reference
 
-REF_FEATURE = "akaze" if "akaze" in FEATURES.available() else "sift"
 SHIFT = (2.0, -1.5)  # metres east, north: the reference layer's own georeferencing error
 TRUTH_BOUND = 3.5  # m, mean error against the truth (filtered and smoothed): the shift + 1 m
 OWN_BOUND = 1.5  # m, mean error in the map's frame
@@ -38,7 +36,7 @@ def _run(case, out, **kw):
     flight, ref, dem, cache = case
     return track_flight(TrackConfig(images_dir=flight.images_dir, output=str(out), camera_file=flight.camera_json,
                                     truth_file=flight.poses_json, dem=dem, reference=ref,
-                                    reference_feature=REF_FEATURE, keypoint_budget=3000, cache_dir=cache, **kw))
+                                    keypoint_budget=3000, cache_dir=cache, **kw))
 
 
 def test_independent_reference_is_coarser_shifted_and_photometrically_different(case):

@@ -150,8 +150,8 @@ def _match(img: np.ndarray, ref: np.ndarray, cfg: AutoGcpConfig):
     good = [p[0] for p in pairs if len(p) == 2 and p[0].distance < cfg.ratio * p[1].distance]
     if len(good) < 4:
         return None
-    a = np.float64([k1[m.queryIdx].pt for m in good])
-    b = np.float64([k2[m.trainIdx].pt for m in good])
+    a = kind.points(k1)[[m.queryIdx for m in good]]
+    b = kind.points(k2)[[m.trainIdx for m in good]]
     H, mask = cv2.findHomography(a, b, cv2.RANSAC, cfg.ransac_px, maxIters=5000, confidence=0.999)
     if H is None:
         return None

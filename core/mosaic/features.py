@@ -11,7 +11,7 @@ import numpy as np
 
 from ..camera.model import Camera
 from ..errors import FileFormatError
-from ..registry import detector
+from ..registry import FEATURES, detector
 
 THUMB = 0.125
 
@@ -104,7 +104,7 @@ def extract(path: str, camera: Camera, method: str = "sift", megapixels: float =
     kps, desc = det.detectAndCompute(small, None)
     if desc is None or not kps:
         return Features(np.zeros((0, 2)), np.zeros((0, 32), np.uint8), thumb, s, sharpness)
-    pts = cv2.KeyPoint_convert(kps).astype(np.float64)
+    pts = FEATURES.get(method).points(kps)
     keep = spread(pts, np.fromiter((k.response for k in kps), np.float64, len(kps)), small.shape, max_keypoints)
     pts, desc = pts[keep], desc[keep]
     if desc.dtype == np.float32:  # SIFT values are whole numbers in 0..255: a lossless quarter of the memory

@@ -110,7 +110,7 @@ def detect(gray: np.ndarray, camera: Camera, feature: str = "orb", n_features: i
     kps, desc = detector.detectAndCompute(small, mask)
     if not kps:
         return Features(np.zeros((0, 2)), np.zeros((0, 2)), None)
-    pts = np.array([k.pt for k in kps], dtype=np.float64)
+    pts = FEATURES.get(feature).points(kps)
     pixels = (pts + 0.5) / factor - 0.5
     return Features(pixels, camera.undistort_points(pixels), desc)
 

@@ -33,7 +33,7 @@ from ..registry import FEATURES
 log = logging.getLogger(__name__)
 
 FIX_METHODS = ("pnp", "eq11")
-CACHE_VERSION = 3
+CACHE_VERSION = 4  # raised whenever cached keypoints would differ (4: SIFT positions unbiased)
 TILE = 2048
 
 
@@ -152,7 +152,7 @@ def detect_reference(ref: ReferenceImage, feature: str,
         mask = cv2.erode((block > 0).astype(np.uint8) * 255, np.ones((9, 9), np.uint8))
         kps, desc = detector.detectAndCompute(block, mask)
         if kps:
-            pts = np.array([kp.pt for kp in kps]) + [c0, r0]
+            pts = FEATURES.get(feature).points(kps) + [c0, r0]
             own = (pts[:, 0] >= c) & (pts[:, 0] < c + TILE) & (pts[:, 1] >= r) & (pts[:, 1] < r + TILE)
             if own.any():
                 wx, wy = ref.to_world(pts[own, 0], pts[own, 1])
@@ -305,7 +305,7 @@ class ReferenceMap:
         if not kps or frame.descriptors is None or len(frame) < self.cfg.min_inliers:
             return None
         fi, ri = ratio_match(frame.descriptors, desc, cv2.NORM_L2, self.cfg.ratio)
-        pts = np.array([kps[i].pt for i in ri]).reshape(-1, 2) + [c0, r0]
+        pts = FEATURES.get("sift").points(kps)[ri].reshape(-1, 2) + [c0, r0]
         wx, wy = self.image.to_world(pts[:, 0], pts[:, 1])
         wz = self.elevation(wx, wy) if self.elevation is not None else np.zeros(len(wx))
         world = np.stack([wx, wy, wz], axis=1)
