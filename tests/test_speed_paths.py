@@ -104,7 +104,7 @@ def test_features_of_a_reduced_decode_lie_where_the_full_decode_puts_them(flight
     resize: its keypoints stay on the full decode's, in full-resolution pixels."""
     from scipy.spatial import cKDTree
     from uavmosaic.core.mosaic.features import extract, read_gray, working_scale
-    from uavmosaic.core.registry import detector
+    from uavmosaic.core.registry import FEATURES, detector
 
     path = str(sorted(Path(flight.images_dir).glob("*.jpg"))[3])
     camera = Camera.load(flight.camera_json)
@@ -114,7 +114,7 @@ def test_features_of_a_reduced_decode_lie_where_the_full_decode_puts_them(flight
     full = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
     s = working_scale(full.shape[1], full.shape[0], megapixels)
     kps = detector("sift", 6000).detect(cv2.resize(full, None, fx=s, fy=s, interpolation=cv2.INTER_AREA), None)
-    ref = camera.undistort_pixels((cv2.KeyPoint_convert(kps).astype(np.float64) + 0.5) / s - 0.5)
+    ref = camera.undistort_pixels((FEATURES.get("sift").points(kps) + 0.5) / s - 0.5)
     dist, _ = cKDTree(ref).query(reduced.points)
     assert len(reduced.points) > 100 and reduced.scale == pytest.approx(s)
     assert np.mean(dist < 1.0) > 0.6 and np.median(dist) < 0.5
