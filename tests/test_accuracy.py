@@ -104,7 +104,7 @@ def test_unknown_lens_is_solved_and_the_raster_is_within_a_pixel(unknown_lens, t
     assert abs(solved.fx / true.fx - 1) < 0.01 and abs(solved.k1 - true.k1) < 0.01, (solved, true)
     acc = raster_accuracy(res.output, unknown_lens.orthophoto)
     print("unknown lens, self-calibrated:", acc.line())
-    assert acc.relative_rmse_gsd <= 1.0, acc  # the target; measured 0.77 on PyPI (OpenCV 5), 0.86 on Debian (4.6)
+    assert acc.relative_rmse_gsd <= 1.0, acc  # the target; measured 0.66 on PyPI (OpenCV 5), 0.76 on Debian (4.6)
     # measured 2.74-2.79 m against a mean GPS error of 2.37 m: the rest is the block's rotation and
     # scale, which 24 noisy GPS positions fix only to about a metre at its edges (not the issue's
     # |mean GPS error| + 1 GSD on this small block; the 40-photo bench flight is in the README)
@@ -135,8 +135,8 @@ def test_overlapping_windows_measure_the_true_shift_on_both_stacks():
 def test_issue_targets_on_its_flight_at_640_px(tmp_path):
     """Issue 13's targets on its own flight (two lines of 20 at 1000 m, k1 -0.12, EXIF focal 5 % long, 0.5 deg
     hidden tilt, 1 deg gimbal error, no camera file), at 640 x 480: relative <= 1 GSD, absolute <= |mean GPS
-    error| + 1 GSD, f within 1 %, k1 within 0.01. Measured 0.46 GSD, 1.79 m against 2.82 m, f +0.52 %, k1
-    -0.0006 (PyPI); 0.48 GSD, 1.89 m (Debian). Seeds 3 and 7 (HFOV 65.9, before guided matching): 0.36 /
+    error| + 1 GSD, f within 1 %, k1 within 0.01. Measured 0.32 GSD, 1.69 m against 2.82 m, f +0.52 %, k1
+    -0.0009 (PyPI); 0.30 GSD, 2.15 m (Debian); before SIFT's quarter-pixel bias was removed 0.46 / 0.48 GSD. Seeds 3 and 7 (HFOV 65.9, before guided matching): 0.36 /
     0.45 GSD, 3.90 / 2.37 m against 4.41 / 3.50 m (PyPI)."""
     flight = sim.run_simulation(sim.SimulationConfig(**ISSUE_FLIGHT), tmp_path / "flight")
     res = build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(tmp_path / "m.tif"), workers=1))
