@@ -115,7 +115,7 @@ def composite_tiled(frames: Sequence[PlacedFrame], camera: Camera, grid: OutputG
     mon = as_monitor(monitor)
     sg = seam_grid_for(frames, camera, grid)
     phot = photometry_for(frames, camera, sg, gains)
-    labels = seam_labels(frames, camera, sg, phot, seams)
+    labels = seam_labels(frames, camera, sg, phot, seams, workers=mapper.workers)
     mon.step(0.1)
     path = Path(path)
     folder = path.with_name(f".{path.stem}.tiles-{os.getpid()}")
