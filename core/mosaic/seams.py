@@ -61,7 +61,8 @@ class SeamOptions:
     the raised-object search either side of a cell border (m); the colour disagreement above
     which a pixel counts as off-plane (x the pair's median, and at least `min_diff`); the height
     above ground (m) that counts as raised; the weight of the bisector-distance term; the
-    distance-to-edge (m) below which a raised mask is a bridge between two objects; the margin
+    distance-to-edge (m) below which a raised mask is a bridge between two objects (half the
+    width of the narrowest tall building worth keeping apart: 8 m); the margin
     (m) kept between a raised object and a seam; blobs whose convex hull is at most
     `hull_ratio` times their area are made convex; blobs under `min_blob_m2` are ignored; colour
     differences are smoothed and masks closed over `smooth_m`; the search runs on a grid of cells
@@ -73,7 +74,7 @@ class SeamOptions:
     min_diff: float = 30.0
     raised_m: float = 2.0
     nadir_weight: float = 20.0
-    core_m: float = 2.0
+    core_m: float = 4.0
     blob_margin_m: float = 1.5
     hull_ratio: float = 1.5
     min_blob_m2: float = 1.0
