@@ -59,16 +59,17 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     assert new.raised == old.raised == dp.raised
     assert new.share < old.share
     assert dp.share < old.share
-    # measured 1 / 11 on Debian, 3 / 11 on PyPI, dp 2 / 11 on both (voronoi 7 / 11; previous seams 2 / 11, Debian);
+    # measured with 4 m cores: graphcut 2 / 11, dp 3 / 11 on both stacks (voronoi 7 / 11); with 2 m cores graphcut
+    # 1 / 11 on Debian, 3 / 11 on PyPI, dp 2 / 11 on both;
     # issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
     assert new.share <= 0.3
 
 
 def test_seam_colour_step_is_measured_against_its_floor(runs):
     """The colour step across seams (signed, averaged along the seam so texture cancels) and the
-    same measure inside the regions. Measured on Debian: voronoi + feather 5.7, graph cut + multiband
-    + channels 6.8 (6.2 and 6.6 before this session's matching and placement changes were merged; PyPI:
-    5.9 and 5.2): the seams that
+    same measure inside the regions. Measured with 4 m cores: voronoi + feather 5.95, graph cut +
+    multiband + channels 5.39 on Debian (PyPI: 5.57 and 6.07); before, with 2 m cores, 5.7 and 6.8
+    on Debian (PyPI: 5.9 and 5.2): the seams that
     go around buildings run over ground and are about as visible as voronoi's. The issue's 50 %
     reduction is not reached (voronoi's seams already sit near the texture floor); bench/seams.py
     prints the figures."""
