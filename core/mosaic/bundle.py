@@ -434,8 +434,7 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     n = state.normal.shape[0]
     E = np.zeros((n, n_theta))
     E[n - n_theta + np.arange(n_theta), np.arange(n_theta)] = 1.0
-    cov = sparse_solve(state.normal, sparse.csc_matrix(E))
-    cov = cov.toarray() if sparse.issparse(cov) else np.asarray(cov).reshape(n, n_theta)
+    cov = sparse_solve(state.normal, E).reshape(n, n_theta)
     return np.sqrt(np.abs(np.diag(cov[n - n_theta:])))
 
 

@@ -219,7 +219,8 @@ def place_frames(cfg: MosaicConfig, survey: Survey, cam: Camera, pairs: Sequence
         log.warning("TERRAIN is ignored, the mosaic is planar: it needs GPS positions or GCPs")
     for s in _segments(survey, seg, reasons):
         members = [int(k) for k in np.flatnonzero(seg == s)]
-        sub_pairs = [p for p in pairs if p.i in members and p.j in members]
+        inside = set(members)
+        sub_pairs = [p for p in pairs if p.i in inside and p.j in inside]
         priors = _priors(cfg, frames, members, cam, gcps)
         if survey.georeferenced and not priors:
             for k in members:
