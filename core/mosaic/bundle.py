@@ -21,15 +21,14 @@ from ..camera.model import Camera
 from . import terrain
 from .intrinsics import EXTENDED, LensModel, rays
 from .matching import PairMatch
-from .placement import (Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotations,
-                        sparse_solve)
+from .placement import (Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotation_partials,
+                        rotations, sparse_solve)
 from . import transforms
 
 log = logging.getLogger(__name__)
 
 OUTLIER_REL = 0.006 * math.sqrt(2.0)  # OpenSfM's bundle outlier threshold (0.006 of the image size), for 2 rays
 LM_DAMPING = 1e-6  # relative to the normal matrix's diagonal: a Gauss-Newton step while the cost falls
-POSE_EPS = np.array([1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6])  # finite-difference steps: metres, radians
 ACCEPT_GAIN = 0.9  # a solved lens must cut the robust cost by 10 %: less is noise fitted, not a lens
 EXTEND_GAIN = 0.95  # k3, p1, p2 are kept only when they cut the robust cost by 5 %: the matches'
 # errors are correlated within a pair, so an information criterion over all samples overfits
@@ -65,22 +64,52 @@ def _ground(q: np.ndarray, idx: np.ndarray, r: np.ndarray, z) -> np.ndarray:
     return q[idx, :2] + (q[idx, 2] - z)[:, None] * _slopes(q, idx, r)
 
 
-def _fd_jacobian(residual, q: np.ndarray, r0: np.ndarray, eps: np.ndarray, frame_cols: np.ndarray,
-                 weights: np.ndarray):
-    """Forward-difference Jacobian of `residual(q)` (N, 2) over every pose parameter, each
-    residual row depending on the poses of the frame in `frame_cols`: sparse (rows, cols, vals)
-    lists with rows 2n + component, columns frame * k + parameter, scaled by `weights`."""
-    k = q.shape[1]
-    rows, cols, vals = [], [], []
-    for p_ in range(k):
-        dq = np.zeros_like(q)
-        dq[:, p_] = eps[p_]
-        d = (residual(q + dq) - r0) / eps[p_] * weights[:, None]
-        for comp in (0, 1):
-            rows.append(np.arange(len(r0)) * 2 + comp)
-            cols.append(frame_cols * k + p_)
-            vals.append(d[:, comp])
-    return rows, cols, vals
+def _ground_jacobian(q: np.ndarray, idx: np.ndarray, r: np.ndarray, z, R: np.ndarray, dR: np.ndarray):
+    """d ground / d pose (N, 2, 6) of rays `r` of the frames `idx` met at height(s) `z` (see _ground),
+    with `R`, `dR` the poses' rotation_partials. For a ray d = R r the ground point moves with the
+    height by the slope a = d_xy / -d_z; an angle moving d by d' moves a by (d'_xy + a d'_z) / -d_z."""
+    d = np.einsum("nij,nj->ni", R[idx], r)
+    inv = 1.0 / -d[:, 2]
+    a = d[:, :2] * inv[:, None]
+    lever = (q[idx, 2] - z) * inv
+    J = np.zeros((len(idx), 2, 6))
+    J[:, 0, 0] = J[:, 1, 1] = 1.0
+    J[:, :, 2] = a
+    for p_ in range(3):
+        dd = np.einsum("nij,nj->ni", dR[p_][idx], r)
+        J[:, :, 3 + p_] = lever[:, None] * (dd[:, :2] + a * dd[:, 2:3])
+    return J
+
+
+def _pose_entries(J: np.ndarray, frame_cols: np.ndarray, weights: np.ndarray, k: int):
+    """Sparse (rows, cols, vals) of Jacobian rows J (N, 2, k) of residuals (N, 2), each depending
+    on the pose of its frame in `frame_cols`: rows 2n + component, columns frame * k + parameter."""
+    n = len(J)
+    rows = np.broadcast_to((np.arange(n)[:, None] * 2 + np.arange(2))[:, :, None], J.shape).ravel()
+    cols = np.broadcast_to(frame_cols[:, None, None] * k + np.arange(k), J.shape).ravel()
+    return [rows], [cols], [(J * weights[:, None, None]).ravel()]
+
+
+def _pair_jacobian(pb: "_PoseProblem", q: np.ndarray, z_pair, D: np.ndarray, R: np.ndarray, dR: np.ndarray):
+    """Analytic d pair_res / d pose of frame i and of frame j, (N, 2, 6) each, at the residuals `D`
+    (pair_res): the rays' ground points moved by the pose, and the pixel scale sqrt(h_i h_j) / f by
+    the heights."""
+    Ji = _ground_jacobian(q, pb.CI, pb.RI, z_pair, R, dR)
+    Jj = _ground_jacobian(q, pb.CJ, pb.RJ, z_pair, R, dR)
+    nrm = pb.pair_norm(q, q)
+    Ji *= nrm[:, None, None]
+    Jj *= -nrm[:, None, None]
+    Ji[:, :, 2] -= 0.5 * D / q[pb.CI, 2][:, None]
+    Jj[:, :, 2] -= 0.5 * D / q[pb.CJ, 2][:, None]
+    return Ji, Jj
+
+
+def _prior_jacobian(pb: "_PoseProblem", q: np.ndarray, z_prior, R: np.ndarray, dR: np.ndarray) -> np.ndarray:
+    """Analytic d prior_res / d pose of the prior's frame (N, 2, 6)."""
+    J = _ground_jacobian(q, pb.PR_C, pb.PR_R, z_prior, R, dR)
+    if pb.centred and pb.PR_CENTRE.any():
+        J[pb.PR_CENTRE, :, 2:] = 0.0
+    return J / pb.PR_S[:, None, None]
 
 
 def _irls_weights(r: np.ndarray, robust_scale: float) -> np.ndarray:
@@ -276,13 +305,11 @@ def _pose_system(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_pair, 
     n_par = n_geo + n_theta
     r0 = pb.pair_res(q, q, z_pair)
     wp = _irls_weights(r0, pb.robust_scale)
-    rows_l, cols_l, vals_l = [], [], []
-    for role, cidx in ((0, pb.CI), (1, pb.CJ)):
-        fn = (lambda qa: pb.pair_res(qa, q, z_pair)) if role == 0 else (lambda qa: pb.pair_res(q, qa, z_pair))
-        rows, cols, vals = _fd_jacobian(fn, q, r0, POSE_EPS, cidx, wp)
-        rows_l += rows
-        cols_l += cols
-        vals_l += vals
+    R, dR = rotation_partials(q)
+    Ji, Jj = _pair_jacobian(pb, q, z_pair, r0, R, dR)
+    rows_l, cols_l, vals_l = _pose_entries(Ji, pb.CI, wp, k)
+    for part, more in zip((rows_l, cols_l, vals_l), _pose_entries(Jj, pb.CJ, wp, k)):
+        part += more
     if grid is not None:  # d r / d z_node = -(a_i - a_j) * nrm * bilinear weight
         da = -(_slopes(q, pb.CI, pb.RI) - _slopes(q, pb.CJ, pb.RJ)) * (pb.pair_norm(q, q) * wp)[:, None]
         for comp in (0, 1):
@@ -295,7 +322,7 @@ def _pose_system(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_pair, 
     wg = _irls_weights(g0, pb.robust_scale)
     prior_block = None
     if len(pb.PR_C):
-        rows, cols, vals = _fd_jacobian(lambda qa: pb.prior_res(qa, z_prior), q, g0, POSE_EPS, pb.PR_C, wg)
+        rows, cols, vals = _pose_entries(_prior_jacobian(pb, q, z_prior, R, dR), pb.PR_C, wg, k)
         prior_block = _sparse(rows, cols, vals, (2 * len(pb.PR_C), n_geo))
     if lens is not None:
         lp, lg = _lens_columns(pb, q, z_pair, z_prior, lens, theta, r0, wp, g0, wg)
