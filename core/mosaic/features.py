@@ -26,10 +26,21 @@ class Features:
     thumbnail: np.ndarray
     scale: float
     sharpness: float
+    stored: Optional[str] = None  # the .npy file holding the descriptors while they are out of memory
 
     def without_descriptors(self) -> "Features":
         """The same features once matching is done (descriptors dominate memory)."""
-        return replace(self, descriptors=None)
+        return replace(self, descriptors=None, stored=None)
+
+    def spilled(self, path: str) -> "Features":
+        """The same features with their descriptors written to `path` (.npy) and dropped from memory:
+        a survey's descriptors (256 KB a photo) are then read back only by the match tasks needing them."""
+        np.save(path, self.descriptors)
+        return replace(self, descriptors=None, stored=path)
+
+    def loaded(self) -> "Features":
+        """The features with their descriptors in memory (read back when spilled)."""
+        return self if self.stored is None else replace(self, descriptors=np.load(self.stored), stored=None)
 
 
 def spread(pts: np.ndarray, response: np.ndarray, shape: tuple, cap: int, cells: int = 48) -> np.ndarray:

@@ -2,7 +2,9 @@
 frames -> camera -> features -> matching (+ disparity filter) -> placement -> compositing -> outputs."""
 from __future__ import annotations
 
+import contextlib
 import logging
+import tempfile
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -63,21 +65,35 @@ class Composed:
 
 
 def _extract_one(job) -> Features:
-    """Features of one photo (a mapper task): job = (path, camera, method, megapixels, max_keypoints)."""
-    return extract(*job)
+    """Features of one photo (a mapper task): job = (path, camera, method, megapixels, max_keypoints,
+    .npy file to spill the descriptors to or None)."""
+    feats = extract(*job[:5])
+    return feats.spilled(job[5]) if job[5] else feats
 
 
 def _match_group(job) -> List[Optional[PairMatch]]:
     """Verified pairs of frame i with its candidates (a mapper task): its descriptor index built once.
     job = (i, [j...], features of i, [features of j...], [MatchConfig per j], method, principal point,
     [GPS prior j -> i or None per j], frame size, margin in pixels): the prior limits each search to
-    the predicted overlap."""
+    the predicted overlap. Spilled descriptors are read back here, one frame j at a time."""
     i, js, fi, fjs, cfgs, method, centre, priors, size, margin = job
-    index = build_index(fi, method) if len(fi.points) else None
-    if index is None:
+    if not len(fi.points):
         return [None] * len(js)
-    return [match_pair(i, j, fi, fj, c, index, centre, overlap_query(fj.points, prior, size, margin))
+    fi = fi.loaded()
+    index = build_index(fi, method)
+    return [match_pair(i, j, fi, fj.loaded(), c, index, centre, overlap_query(fj.points, prior, size, margin))
             for j, fj, c, prior in zip(js, fjs, cfgs, priors)]
+
+
+@contextlib.contextmanager
+def _spill_folder(distributed: bool):
+    """A temporary folder for an in-process run's descriptors, removed once they are matched (None on
+    a cluster: there they stay on the workers that computed them)."""
+    if distributed:
+        yield None
+        return
+    with tempfile.TemporaryDirectory(prefix="uavmosaic-descriptors-") as folder:
+        yield folder
 
 
 def read_survey(cfg: MosaicConfig, paths: Optional[Sequence[str]] = None
@@ -99,17 +115,21 @@ def _light(feats: Features) -> Features:
     return feats.without_descriptors()
 
 
-def extract_held(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None):
+def extract_held(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None,
+                 spill: Optional[str] = None):
     """extract_features() with the full features left where `mapper` computed them: returns the
     features by frame index (light copies without descriptors on a cluster), their handles (the
     features themselves in-process, futures on a cluster, for match_frames), the usable flags and
-    the skip reasons."""
+    the skip reasons. With `spill` (a folder), each frame's descriptors are written there as they
+    are computed and read back by the match tasks: memory then holds a few frames' descriptors,
+    not the survey's (256 MB at 1,000 photos)."""
     mapper = mapper or ThreadMapper(cfg.workers)
     feats: List[Optional[Features]] = [None] * len(frames)
     held: List[object] = [None] * len(frames)
     usable = [f.usable for f in frames]
     todo = [f for f in frames if f.usable]
-    jobs = [(f.path, cam, cfg.method, cfg.megapixels, cfg.max_keypoints) for f in todo]
+    jobs = [(f.path, cam, cfg.method, cfg.megapixels, cfg.max_keypoints,
+             str(Path(spill) / f"{f.index}.npy") if spill else None) for f in todo]
     handles, lights = mapper.map_held(_extract_one, jobs, _light, mon)
     for f, h, r in zip(todo, handles, lights):
         feats[f.index], held[f.index] = r, h
@@ -272,13 +292,14 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None, path
     with open_mapper(scheduler, cfg.workers) as mapper:  # a cluster lives for these stages
         if scheduler.distributed:
             timings["cluster"] = time.perf_counter() - t  # its start and the workers' import check
-        t = time.perf_counter()
-        feats, held, usable, reasons = extract_held(cfg, frames, cam, mon.sub(0.02, 0.35), mapper)
-        mon.check()
-        timings["features"] = time.perf_counter() - t
+        with _spill_folder(scheduler.distributed) as spill:
+            t = time.perf_counter()
+            feats, held, usable, reasons = extract_held(cfg, frames, cam, mon.sub(0.02, 0.35), mapper, spill)
+            mon.check()
+            timings["features"] = time.perf_counter() - t
 
-        t = time.perf_counter()
-        pairs = match_frames(cfg, frames, held, usable, cam, mon.sub(0.35, 0.6), mapper)
+            t = time.perf_counter()
+            pairs = match_frames(cfg, frames, held, usable, cam, mon.sub(0.35, 0.6), mapper)
         held = None  # the descriptors (here or on the workers) are released once matched
         feats = [f.without_descriptors() if f is not None else None for f in feats]
         mon.check()
