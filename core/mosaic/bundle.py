@@ -81,13 +81,17 @@ def _ground_jacobian(q: np.ndarray, idx: np.ndarray, r: np.ndarray, z, R: np.nda
     return J
 
 
-def _pose_entries(J: np.ndarray, frame_cols: np.ndarray, weights: np.ndarray, k: int):
-    """Sparse (rows, cols, vals) of Jacobian rows J (N, 2, k) of residuals (N, 2), each depending
-    on the pose of its frame in `frame_cols`: rows 2n + component, columns frame * k + parameter."""
-    n = len(J)
-    rows = np.broadcast_to((np.arange(n)[:, None] * 2 + np.arange(2))[:, :, None], J.shape).ravel()
-    cols = np.broadcast_to(frame_cols[:, None, None] * k + np.arange(k), J.shape).ravel()
-    return [rows], [cols], [(J * weights[:, None, None]).ravel()]
+def _rows(parts, n_cols: int) -> sparse.csr_matrix:
+    """Jacobian rows of residuals (N, 2), rows 2n + component, from parts (columns (N, w), values
+    (N, 2, w)): every row holds the same number of entries, so the CSR arrays are laid out at once
+    (COO triplets of the 1,000-photo bundle took several hundred MB)."""
+    cols = np.concatenate([np.broadcast_to(c.astype(np.int32)[:, None, :], v.shape) for c, v in parts], 2)
+    vals = np.concatenate([v for _, v in parts], 2)
+    n, _, w = vals.shape
+    out = sparse.csr_matrix((vals.ravel(), cols.ravel(), np.arange(0, 2 * n * w + 1, w, dtype=np.int32)),
+                            shape=(2 * n, n_cols))
+    out.sum_duplicates()  # a height node twice in a row at a one-cell-wide grid's edge
+    return out
 
 
 def _pair_jacobian(pb: "_PoseProblem", q: np.ndarray, z_pair, D: np.ndarray, R: np.ndarray, dR: np.ndarray):
@@ -254,10 +258,6 @@ def _heights_at(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray):
     return np.sum(wi * zn[ni], 1), np.sum(wpr * zn[npr], 1), wi, ni
 
 
-def _sparse(rows, cols, vals, shape) -> sparse.csr_matrix:
-    return sparse.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
-
-
 def _ray_derivatives(camera: Camera, lens: LensModel, theta: np.ndarray, pixels: np.ndarray,
                      r: np.ndarray) -> np.ndarray:
     """d ray / d theta (P, N, 3) of the rays `r` through raw `pixels`, by implicit differentiation
@@ -307,28 +307,23 @@ def _pose_system(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_pair, 
     wp = _irls_weights(r0, pb.robust_scale)
     R, dR = rotation_partials(q)
     Ji, Jj = _pair_jacobian(pb, q, z_pair, r0, R, dR)
-    rows_l, cols_l, vals_l = _pose_entries(Ji, pb.CI, wp, k)
-    for part, more in zip((rows_l, cols_l, vals_l), _pose_entries(Jj, pb.CJ, wp, k)):
-        part += more
+    frame = np.arange(k)
+    pair_parts = [(pb.CI[:, None] * k + frame, Ji * wp[:, None, None]), (pb.CJ[:, None] * k + frame, Jj * wp[:, None, None])]
     if grid is not None:  # d r / d z_node = -(a_i - a_j) * nrm * bilinear weight
         da = -(_slopes(q, pb.CI, pb.RI) - _slopes(q, pb.CJ, pb.RJ)) * (pb.pair_norm(q, q) * wp)[:, None]
-        for comp in (0, 1):
-            for c_ in range(4):
-                rows_l.append(np.arange(m) * 2 + comp)
-                cols_l.append(k * nf + ni[:, c_])
-                vals_l.append(da[:, comp] * wi[:, c_])
-    pair_block = _sparse(rows_l, cols_l, vals_l, (2 * m, n_geo))
+        pair_parts.append((k * nf + ni, da[:, :, None] * wi[:, None, :]))
     g0 = pb.prior_res(q, z_prior)
     wg = _irls_weights(g0, pb.robust_scale)
-    prior_block = None
-    if len(pb.PR_C):
-        rows, cols, vals = _pose_entries(_prior_jacobian(pb, q, z_prior, R, dR), pb.PR_C, wg, k)
-        prior_block = _sparse(rows, cols, vals, (2 * len(pb.PR_C), n_geo))
+    prior_parts = [(pb.PR_C[:, None] * k + frame, _prior_jacobian(pb, q, z_prior, R, dR) * wg[:, None, None])] \
+        if len(pb.PR_C) else []
     if lens is not None:
         lp, lg = _lens_columns(pb, q, z_pair, z_prior, lens, theta, r0, wp, g0, wg)
-        pair_block = sparse.hstack([pair_block, sparse.csr_matrix(lp)])
-        if prior_block is not None:
-            prior_block = sparse.hstack([prior_block, sparse.csr_matrix(lg)])
+        lens_cols = n_geo + np.arange(n_theta)
+        pair_parts.append((np.broadcast_to(lens_cols, (m, n_theta)), lp.reshape(m, 2, n_theta)))
+        if prior_parts:
+            prior_parts.append((np.broadcast_to(lens_cols, (len(pb.PR_C), n_theta)), lg.reshape(-1, 2, n_theta)))
+    pair_block = _rows(pair_parts, n_par)
+    prior_block = _rows(prior_parts, n_par) if prior_parts else None
     blocks, rhs = [pair_block], [(r0 * wp[:, None]).ravel()]
     if prior_block is not None:
         blocks.append(prior_block)
@@ -408,6 +403,12 @@ def _objective(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, lens: Opti
     return cost + (_robust_cost(pb.prior_res(q, z_prior), pb.robust_scale) if len(pb.PR_C) else 0.0)
 
 
+def _normal_equations(A: sparse.csr_matrix, r: np.ndarray) -> Tuple[sparse.csc_matrix, np.ndarray]:
+    """A^T A and -A^T r of a Gauss-Newton step: the Jacobian itself (its largest array, 2 rows per
+    sampled match) is released before the solve."""
+    return (A.T @ A).tocsc(), -(A.T @ r)
+
+
 def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn: Optional[np.ndarray] = None,
                  lens: Optional[LensModel] = None, theta: Optional[np.ndarray] = None) -> _State:
     """Levenberg-Marquardt over poses (and the height nodes `zn` of `grid`, and the camera parameters
@@ -424,10 +425,8 @@ def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn
     for _ in range(iterations):
         pbi = pb.with_camera(lens.camera(theta)) if lens is not None else pb
         z_pair, z_prior, wi, ni = _heights_at(pbi, q, grid, zn)
-        A, r = _pose_system(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
-        N0 = (A.T @ A).tocsc()
+        N0, g = _normal_equations(*_pose_system(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta))
         N = N0 + sparse.diags(N0.diagonal() * LM_DAMPING + 1e-12)  # kept for the parameters' uncertainty
-        g = -(A.T @ r)
         while damping < 1e6:
             step = sparse_solve(N0 + sparse.diags(N0.diagonal() * damping + 1e-12), g)
             trial = (q + step[:k * nf].reshape(nf, k), zn + step[k * nf:n_geo],
