@@ -21,15 +21,14 @@ from ..camera.model import Camera
 from . import terrain
 from .intrinsics import EXTENDED, LensModel, rays
 from .matching import PairMatch
-from .placement import (Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotations,
-                        sparse_solve)
+from .placement import (Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotation_partials,
+                        rotations, sparse_solve)
 from . import transforms
 
 log = logging.getLogger(__name__)
 
 OUTLIER_REL = 0.006 * math.sqrt(2.0)  # OpenSfM's bundle outlier threshold (0.006 of the image size), for 2 rays
 LM_DAMPING = 1e-6  # relative to the normal matrix's diagonal: a Gauss-Newton step while the cost falls
-POSE_EPS = np.array([1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6])  # finite-difference steps: metres, radians
 ACCEPT_GAIN = 0.9  # a solved lens must cut the robust cost by 10 %: less is noise fitted, not a lens
 EXTEND_GAIN = 0.95  # k3, p1, p2 are kept only when they cut the robust cost by 5 %: the matches'
 # errors are correlated within a pair, so an information criterion over all samples overfits
@@ -65,22 +64,56 @@ def _ground(q: np.ndarray, idx: np.ndarray, r: np.ndarray, z) -> np.ndarray:
     return q[idx, :2] + (q[idx, 2] - z)[:, None] * _slopes(q, idx, r)
 
 
-def _fd_jacobian(residual, q: np.ndarray, r0: np.ndarray, eps: np.ndarray, frame_cols: np.ndarray,
-                 weights: np.ndarray):
-    """Forward-difference Jacobian of `residual(q)` (N, 2) over every pose parameter, each
-    residual row depending on the poses of the frame in `frame_cols`: sparse (rows, cols, vals)
-    lists with rows 2n + component, columns frame * k + parameter, scaled by `weights`."""
-    k = q.shape[1]
-    rows, cols, vals = [], [], []
-    for p_ in range(k):
-        dq = np.zeros_like(q)
-        dq[:, p_] = eps[p_]
-        d = (residual(q + dq) - r0) / eps[p_] * weights[:, None]
-        for comp in (0, 1):
-            rows.append(np.arange(len(r0)) * 2 + comp)
-            cols.append(frame_cols * k + p_)
-            vals.append(d[:, comp])
-    return rows, cols, vals
+def _ground_jacobian(q: np.ndarray, idx: np.ndarray, r: np.ndarray, z, R: np.ndarray, dR: np.ndarray):
+    """d ground / d pose (N, 2, 6) of rays `r` of the frames `idx` met at height(s) `z` (see _ground),
+    with `R`, `dR` the poses' rotation_partials. For a ray d = R r the ground point moves with the
+    height by the slope a = d_xy / -d_z; an angle moving d by d' moves a by (d'_xy + a d'_z) / -d_z."""
+    d = np.einsum("nij,nj->ni", R[idx], r)
+    inv = 1.0 / -d[:, 2]
+    a = d[:, :2] * inv[:, None]
+    lever = (q[idx, 2] - z) * inv
+    J = np.zeros((len(idx), 2, 6))
+    J[:, 0, 0] = J[:, 1, 1] = 1.0
+    J[:, :, 2] = a
+    for p_ in range(3):
+        dd = np.einsum("nij,nj->ni", dR[p_][idx], r)
+        J[:, :, 3 + p_] = lever[:, None] * (dd[:, :2] + a * dd[:, 2:3])
+    return J
+
+
+def _rows(parts, n_cols: int) -> sparse.csr_matrix:
+    """Jacobian rows of residuals (N, 2), rows 2n + component, from parts (columns (N, w), values
+    (N, 2, w)): every row holds the same number of entries, so the CSR arrays are laid out at once
+    (COO triplets of the 1,000-photo bundle took several hundred MB)."""
+    cols = np.concatenate([np.broadcast_to(c.astype(np.int32)[:, None, :], v.shape) for c, v in parts], 2)
+    vals = np.concatenate([v for _, v in parts], 2)
+    n, _, w = vals.shape
+    out = sparse.csr_matrix((vals.ravel(), cols.ravel(), np.arange(0, 2 * n * w + 1, w, dtype=np.int32)),
+                            shape=(2 * n, n_cols))
+    out.sum_duplicates()  # a height node twice in a row at a one-cell-wide grid's edge
+    return out
+
+
+def _pair_jacobian(pb: "_PoseProblem", q: np.ndarray, z_pair, D: np.ndarray, R: np.ndarray, dR: np.ndarray):
+    """Analytic d pair_res / d pose of frame i and of frame j, (N, 2, 6) each, at the residuals `D`
+    (pair_res): the rays' ground points moved by the pose, and the pixel scale sqrt(h_i h_j) / f by
+    the heights."""
+    Ji = _ground_jacobian(q, pb.CI, pb.RI, z_pair, R, dR)
+    Jj = _ground_jacobian(q, pb.CJ, pb.RJ, z_pair, R, dR)
+    nrm = pb.pair_norm(q, q)
+    Ji *= nrm[:, None, None]
+    Jj *= -nrm[:, None, None]
+    Ji[:, :, 2] -= 0.5 * D / q[pb.CI, 2][:, None]
+    Jj[:, :, 2] -= 0.5 * D / q[pb.CJ, 2][:, None]
+    return Ji, Jj
+
+
+def _prior_jacobian(pb: "_PoseProblem", q: np.ndarray, z_prior, R: np.ndarray, dR: np.ndarray) -> np.ndarray:
+    """Analytic d prior_res / d pose of the prior's frame (N, 2, 6)."""
+    J = _ground_jacobian(q, pb.PR_C, pb.PR_R, z_prior, R, dR)
+    if pb.centred and pb.PR_CENTRE.any():
+        J[pb.PR_CENTRE, :, 2:] = 0.0
+    return J / pb.PR_S[:, None, None]
 
 
 def _irls_weights(r: np.ndarray, robust_scale: float) -> np.ndarray:
@@ -225,10 +258,6 @@ def _heights_at(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray):
     return np.sum(wi * zn[ni], 1), np.sum(wpr * zn[npr], 1), wi, ni
 
 
-def _sparse(rows, cols, vals, shape) -> sparse.csr_matrix:
-    return sparse.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
-
-
 def _ray_derivatives(camera: Camera, lens: LensModel, theta: np.ndarray, pixels: np.ndarray,
                      r: np.ndarray) -> np.ndarray:
     """d ray / d theta (P, N, 3) of the rays `r` through raw `pixels`, by implicit differentiation
@@ -276,32 +305,25 @@ def _pose_system(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_pair, 
     n_par = n_geo + n_theta
     r0 = pb.pair_res(q, q, z_pair)
     wp = _irls_weights(r0, pb.robust_scale)
-    rows_l, cols_l, vals_l = [], [], []
-    for role, cidx in ((0, pb.CI), (1, pb.CJ)):
-        fn = (lambda qa: pb.pair_res(qa, q, z_pair)) if role == 0 else (lambda qa: pb.pair_res(q, qa, z_pair))
-        rows, cols, vals = _fd_jacobian(fn, q, r0, POSE_EPS, cidx, wp)
-        rows_l += rows
-        cols_l += cols
-        vals_l += vals
+    R, dR = rotation_partials(q)
+    Ji, Jj = _pair_jacobian(pb, q, z_pair, r0, R, dR)
+    frame = np.arange(k)
+    pair_parts = [(pb.CI[:, None] * k + frame, Ji * wp[:, None, None]), (pb.CJ[:, None] * k + frame, Jj * wp[:, None, None])]
     if grid is not None:  # d r / d z_node = -(a_i - a_j) * nrm * bilinear weight
         da = -(_slopes(q, pb.CI, pb.RI) - _slopes(q, pb.CJ, pb.RJ)) * (pb.pair_norm(q, q) * wp)[:, None]
-        for comp in (0, 1):
-            for c_ in range(4):
-                rows_l.append(np.arange(m) * 2 + comp)
-                cols_l.append(k * nf + ni[:, c_])
-                vals_l.append(da[:, comp] * wi[:, c_])
-    pair_block = _sparse(rows_l, cols_l, vals_l, (2 * m, n_geo))
+        pair_parts.append((k * nf + ni, da[:, :, None] * wi[:, None, :]))
     g0 = pb.prior_res(q, z_prior)
     wg = _irls_weights(g0, pb.robust_scale)
-    prior_block = None
-    if len(pb.PR_C):
-        rows, cols, vals = _fd_jacobian(lambda qa: pb.prior_res(qa, z_prior), q, g0, POSE_EPS, pb.PR_C, wg)
-        prior_block = _sparse(rows, cols, vals, (2 * len(pb.PR_C), n_geo))
+    prior_parts = [(pb.PR_C[:, None] * k + frame, _prior_jacobian(pb, q, z_prior, R, dR) * wg[:, None, None])] \
+        if len(pb.PR_C) else []
     if lens is not None:
         lp, lg = _lens_columns(pb, q, z_pair, z_prior, lens, theta, r0, wp, g0, wg)
-        pair_block = sparse.hstack([pair_block, sparse.csr_matrix(lp)])
-        if prior_block is not None:
-            prior_block = sparse.hstack([prior_block, sparse.csr_matrix(lg)])
+        lens_cols = n_geo + np.arange(n_theta)
+        pair_parts.append((np.broadcast_to(lens_cols, (m, n_theta)), lp.reshape(m, 2, n_theta)))
+        if prior_parts:
+            prior_parts.append((np.broadcast_to(lens_cols, (len(pb.PR_C), n_theta)), lg.reshape(-1, 2, n_theta)))
+    pair_block = _rows(pair_parts, n_par)
+    prior_block = _rows(prior_parts, n_par) if prior_parts else None
     blocks, rhs = [pair_block], [(r0 * wp[:, None]).ravel()]
     if prior_block is not None:
         blocks.append(prior_block)
@@ -381,6 +403,12 @@ def _objective(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, lens: Opti
     return cost + (_robust_cost(pb.prior_res(q, z_prior), pb.robust_scale) if len(pb.PR_C) else 0.0)
 
 
+def _normal_equations(A: sparse.csr_matrix, r: np.ndarray) -> Tuple[sparse.csc_matrix, np.ndarray]:
+    """A^T A and -A^T r of a Gauss-Newton step: the Jacobian itself (its largest array, 2 rows per
+    sampled match) is released before the solve."""
+    return (A.T @ A).tocsc(), -(A.T @ r)
+
+
 def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn: Optional[np.ndarray] = None,
                  lens: Optional[LensModel] = None, theta: Optional[np.ndarray] = None) -> _State:
     """Levenberg-Marquardt over poses (and the height nodes `zn` of `grid`, and the camera parameters
@@ -397,10 +425,8 @@ def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn
     for _ in range(iterations):
         pbi = pb.with_camera(lens.camera(theta)) if lens is not None else pb
         z_pair, z_prior, wi, ni = _heights_at(pbi, q, grid, zn)
-        A, r = _pose_system(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
-        N0 = (A.T @ A).tocsc()
+        N0, g = _normal_equations(*_pose_system(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta))
         N = N0 + sparse.diags(N0.diagonal() * LM_DAMPING + 1e-12)  # kept for the parameters' uncertainty
-        g = -(A.T @ r)
         while damping < 1e6:
             step = sparse_solve(N0 + sparse.diags(N0.diagonal() * damping + 1e-12), g)
             trial = (q + step[:k * nf].reshape(nf, k), zn + step[k * nf:n_geo],
@@ -434,8 +460,7 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     n = state.normal.shape[0]
     E = np.zeros((n, n_theta))
     E[n - n_theta + np.arange(n_theta), np.arange(n_theta)] = 1.0
-    cov = sparse_solve(state.normal, sparse.csc_matrix(E))
-    cov = cov.toarray() if sparse.issparse(cov) else np.asarray(cov).reshape(n, n_theta)
+    cov = sparse_solve(state.normal, E).reshape(n, n_theta)
     return np.sqrt(np.abs(np.diag(cov[n - n_theta:])))
 
 
