@@ -26,10 +26,27 @@ def _noise(rng, rows, cols, scale_px, octaves=3):
         small = rng.standard_normal((int(rows / s) + 3, int(cols / s) + 3)).astype(np.float32)
         big = cv2.resize(small, (int((cols / s + 3) * s), int((rows / s + 3) * s)),
                          interpolation=cv2.INTER_CUBIC)[:rows, :cols]
-        out += amp * big
+        big *= amp  # in place: at 100 MP every whole-grid temporary is 400 MB
+        out += big
+        del big
         total += amp
         amp *= 0.5
-    return np.clip(out / (total * 1.2), -1.0, 1.0)
+    out /= total * 1.2
+    return np.clip(out, -1.0, 1.0, out=out)
+
+
+def _stripes(labels: np.ndarray, cos_t: np.ndarray, sin_t: np.ndarray, period: np.ndarray,
+             block: int = 512) -> np.ndarray:
+    """Each parcel's furrows, 0.1 sin(2 pi (x cos t + y sin t) / period), computed by blocks of rows:
+    the texture can be 100 MP, and whole-grid float64 temporaries of it cost gigabytes."""
+    rows, cols = labels.shape
+    out = np.empty((rows, cols), np.float32)
+    rx = np.arange(cols, dtype=np.float32)
+    for r0 in range(0, rows, block):
+        lab = labels[r0:r0 + block]
+        ry = np.arange(r0, r0 + len(lab), dtype=np.float32)[:, None]
+        out[r0:r0 + block] = 0.10 * np.sin(2 * np.pi * ((rx * cos_t[lab] + ry * sin_t[lab]) / period[lab]))
+    return out
 
 
 def _procedural_texture(cfg, rng, grid: Grid):
@@ -50,19 +67,20 @@ def _procedural_texture(cfg, rng, grid: Grid):
     theta = rng.uniform(0, math.pi, n_seeds)
     period = rng.uniform(0.8, 2.5, n_seeds) / res
     img = np.empty((rows, cols, 3), np.float32)
-    ry, rx = np.mgrid[0:rows, 0:cols].astype(np.float32)
-    phase = (rx * np.cos(theta)[labels] + ry * np.sin(theta)[labels]) / period[labels]
-    stripes = (0.10 * np.sin(2 * np.pi * phase)).astype(np.float32)
-    del phase, ry, rx
+    stripes = _stripes(labels, np.cos(theta), np.sin(theta), period)
     n1 = _noise(rng, rows, cols, 6.0 / res, 4)
     n2 = _noise(rng, rows, cols, 0.6 / res, 2)
-    shade = 1.0 + stripes + 0.18 * n1 + 0.12 * n2
+    shade = stripes + 1.0
+    shade += 0.18 * n1
+    shade += 0.12 * n2
+    del n1, n2
     if res < FINE_TEXTURE_M / 2.5:
         shade += 0.2 * _noise(np.random.default_rng([cfg.seed, 3]), rows, cols, FINE_TEXTURE_M / res, 3)
     for ch in range(3):
         img[..., ch] = base[labels, ch] * shade
     del shade, stripes, labels
-    img += rng.normal(0, 6.0, (rows, cols, 1)).astype(np.float32)
+    for r0 in range(0, rows, 512):  # by blocks of rows: the same draws as one call, without a float64 grid
+        img[r0:r0 + 512] += rng.normal(0, 6.0, (len(img[r0:r0 + 512]), cols, 1)).astype(np.float32)
 
     def px(v):
         return max(1, int(round(v / res)))
@@ -86,7 +104,9 @@ def _procedural_texture(cfg, rng, grid: Grid):
             a = np.array(p0) + dvec * t
             b = a + dvec * dash
             cv2.line(img, tuple(int(v) for v in a), tuple(int(v) for v in b), (235, 235, 235), px(0.15))
-    img += (rng.normal(0, 4.0, (rows, cols, 1)) * (road_mask[..., None] > 0)).astype(np.float32)
+    for r0 in range(0, rows, 512):
+        block, on_road = img[r0:r0 + 512], road_mask[r0:r0 + 512] > 0
+        block[on_road] += rng.normal(0, 4.0, on_road.shape)[on_road, None].astype(np.float32)
 
     occupied = road_mask.copy()
     water_polys = []
@@ -96,9 +116,9 @@ def _procedural_texture(cfg, rng, grid: Grid):
         ang = float(rng.uniform(0, 180))
         water = np.zeros((rows, cols), np.uint8)
         cv2.ellipse(water, (int(cx), int(cy)), (int(ax), int(ay)), ang, 0, 360, 255, -1)
-        wn = _noise(rng, rows, cols, 40.0 / res, 1)[..., None]
-        wcol = np.array([48, 78, 92], np.float32) * (1.0 + 0.03 * wn)
-        img = np.where(water[..., None] > 0, wcol, img)
+        wn = _noise(rng, rows, cols, 40.0 / res, 1)
+        wet = water > 0
+        img[wet] = np.array([48, 78, 92], np.float32) * (1.0 + 0.03 * wn[wet][:, None])
         occupied |= water
         cnts, _ = cv2.findContours(water, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         water_polys = [np.array(grid.to_world(c[:, 0, 0], c[:, 0, 1])).T for c in cnts]
@@ -288,7 +308,8 @@ def build_scene(cfg: SimulationConfig, cam: Camera, plan_xy: np.ndarray, rng: np
     extent = (grid.x0, grid.y0 - grid.rows * grid.res, grid.x0 + grid.cols * grid.res, grid.y0)
     terrain, tgrid = _terrain_grid(cfg, rng, extent, crs=crs)
     placed = _paint_roofs_and_targets(img, grid, building_specs, targets_px, rng, cfg.gcp_target_m)
-    texture = np.clip(img, 0, 255).astype(np.uint8)
+    texture = np.clip(img, 0, 255, out=img).astype(np.uint8)
+    del img
     scene = Scene(crs, texture, grid, terrain, tgrid, [], np.zeros((0, 3)), water)
     buildings = []
     for b in placed:
