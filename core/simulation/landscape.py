@@ -15,6 +15,7 @@ from .scene import Building, Grid, Scene
 
 
 FINE_TEXTURE_M = 0.05  # grass tufts and gravel: ground detail only a low flight (kite, pole) resolves
+BLOCK_ROWS = 512  # rows per block of per-pixel work: a whole-grid float64 temporary of a 100 MP texture is 800 MB
 
 
 def _noise(rng, rows, cols, scale_px, octaves=3):
@@ -35,17 +36,15 @@ def _noise(rng, rows, cols, scale_px, octaves=3):
     return np.clip(out, -1.0, 1.0, out=out)
 
 
-def _stripes(labels: np.ndarray, cos_t: np.ndarray, sin_t: np.ndarray, period: np.ndarray,
-             block: int = 512) -> np.ndarray:
-    """Each parcel's furrows, 0.1 sin(2 pi (x cos t + y sin t) / period), computed by blocks of rows:
-    the texture can be 100 MP, and whole-grid float64 temporaries of it cost gigabytes."""
+def _stripes(labels: np.ndarray, cos_t: np.ndarray, sin_t: np.ndarray, period: np.ndarray) -> np.ndarray:
+    """Each parcel's furrows, 0.1 sin(2 pi (x cos t + y sin t) / period), by blocks of rows."""
     rows, cols = labels.shape
     out = np.empty((rows, cols), np.float32)
     rx = np.arange(cols, dtype=np.float32)
-    for r0 in range(0, rows, block):
-        lab = labels[r0:r0 + block]
+    for r0 in range(0, rows, BLOCK_ROWS):
+        lab = labels[r0:r0 + BLOCK_ROWS]
         ry = np.arange(r0, r0 + len(lab), dtype=np.float32)[:, None]
-        out[r0:r0 + block] = 0.10 * np.sin(2 * np.pi * ((rx * cos_t[lab] + ry * sin_t[lab]) / period[lab]))
+        out[r0:r0 + BLOCK_ROWS] = 0.10 * np.sin(2 * np.pi * ((rx * cos_t[lab] + ry * sin_t[lab]) / period[lab]))
     return out
 
 
@@ -79,8 +78,9 @@ def _procedural_texture(cfg, rng, grid: Grid):
     for ch in range(3):
         img[..., ch] = base[labels, ch] * shade
     del shade, stripes, labels
-    for r0 in range(0, rows, 512):  # by blocks of rows: the same draws as one call, without a float64 grid
-        img[r0:r0 + 512] += rng.normal(0, 6.0, (len(img[r0:r0 + 512]), cols, 1)).astype(np.float32)
+    for r0 in range(0, rows, BLOCK_ROWS):  # the same draws as one call over the grid
+        block = img[r0:r0 + BLOCK_ROWS]
+        block += rng.normal(0, 6.0, (len(block), cols, 1)).astype(np.float32)
 
     def px(v):
         return max(1, int(round(v / res)))
@@ -104,8 +104,8 @@ def _procedural_texture(cfg, rng, grid: Grid):
             a = np.array(p0) + dvec * t
             b = a + dvec * dash
             cv2.line(img, tuple(int(v) for v in a), tuple(int(v) for v in b), (235, 235, 235), px(0.15))
-    for r0 in range(0, rows, 512):
-        block, on_road = img[r0:r0 + 512], road_mask[r0:r0 + 512] > 0
+    for r0 in range(0, rows, BLOCK_ROWS):
+        block, on_road = img[r0:r0 + BLOCK_ROWS], road_mask[r0:r0 + BLOCK_ROWS] > 0
         block[on_road] += rng.normal(0, 4.0, on_road.shape)[on_road, None].astype(np.float32)
 
     occupied = road_mask.copy()
