@@ -2,7 +2,9 @@
 the written raster: share of raised objects a seam cuts or doubles as the frames see them (leaning
 roof and walls), the buildings moved by the mosaic's mean offset against the truth (`raw`: not
 moved, so the georeferencing error counts too; `footpr.`: a seam through the ground footprint), the colour step
-across seams against its floor at non-seam positions (evaluate.seam_colour_difference),
+across seams against its floor at non-seam positions (evaluate.seam_colour_difference; `net` and `n.fl.`: the
+same with the truth orthophoto's difference at the same pixel pairs taken off, so the scene's own texture
+across the seam does not count),
 photometric unevenness and relative error against the truth orthophoto, compositing time (wall, and CPU
 over every thread, which a loaded machine disturbs less); and peak memory as the survey grows.
 
@@ -65,8 +67,9 @@ if len(sys.argv) < 7 or sys.argv[6] == "why":
     acc = raster_accuracy(out, fl + "/truth/orthophoto.tif")
     raw = seam_crossing(r.seams, fl)
     c = seam_crossing(r.seams, fl, offset_m=(acc.mean_dx_m, acc.mean_dy_m))
-    step = seam_colour_difference(out, r.seams)
+    step = seam_colour_difference(out, r.seams, truth_tif=fl + "/truth/orthophoto.tif", offset_m=(acc.mean_dx_m, acc.mean_dy_m))
     res.update(raised=c.raised, crossed=c.crossed, footprint=c.footprint_crossed, colour=step.seam, floor=step.control,
+               net=step.net, net_floor=step.net_control,
                dx=acc.mean_dx_m, dy=acc.mean_dy_m, raw_raised=raw.raised, raw_crossed=raw.crossed,
                relative_m=acc.relative_rmse_m, absolute_m=acc.absolute_rmse_m,
                uneven=photometric_unevenness(out, fl + "/truth/orthophoto.tif"))
@@ -222,7 +225,7 @@ def main() -> None:
     town = {**TOWN, "seed": a.seed}
     d = flight(cache, 3, 10, "_seams_town" + ("" if a.seed == TOWN["seed"] else f"_{a.seed}"), **town)
     print(f"{'seams':>9} {'blend':>9} {'gains':>8} {'raised':>6} {'crossed':>7} {'share':>6} {'raw':>5} {'footpr.':>7} "
-          f"{'step':>5} {'floor':>5} {'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13} {'CPU s':>6}")
+          f"{'step':>5} {'floor':>5} {'net':>5} {'n.fl.':>5} {'uneven %':>8} {'rel. m':>6} {'abs. m':>6} {'compositing s':>13} {'CPU s':>6}")
     runs = METHODS if a.why is None else [(m, "multiband", "channels") for m in a.why or ["dp"]]
     for seams, blend, gains in runs:
         tif = str(d / f"seams_{seams}_{blend}_{gains}.tif")
@@ -233,7 +236,7 @@ def main() -> None:
         print(f"{seams:>9} {blend:>9} {gains:>8} {r['raised']:>6} {r['crossed']:>7} "
               f"{r['crossed'] / max(1, r['raised']):>6.2f} {r['raw_crossed'] / max(1, r['raw_raised']):>5.2f} "
               f"{r['footprint'] / max(1, r['raised']):>7.2f} "
-              f"{r['colour']:>5.1f} {r['floor']:>5.1f} {r['uneven']:>8.1f} "
+              f"{r['colour']:>5.1f} {r['floor']:>5.1f} {r['net']:>5.1f} {r['net_floor']:>5.1f} {r['uneven']:>8.1f} "
               f"{r['relative_m']:>6.3f} {r['absolute_m']:>6.2f} {r['compositing_s']:>13.1f} {r['compositing_cpu_s']:>6.2f}",
               flush=True)
         if a.why is not None and seams != "voronoi":

@@ -264,21 +264,29 @@ def seam_crossing(seams_gpkg: str | Path, flight_dir: str | Path, min_ratio: flo
 @dataclass(frozen=True)
 class SeamStep:
     """Colour step across seams (median over seam pieces, RGB 0-255 units) and the same measure at
-    positions inside the regions, where no seam runs: the floor texture and noise leave."""
+    positions inside the regions, where no seam runs: the floor texture and noise leave. With the
+    truth orthophoto, `net` and `net_control` are the same measures of the mosaic's difference
+    minus the truth's at the same pixel pairs: what the seam adds to the scene's own texture."""
 
     seam: float
     control: float
+    net: float = float("nan")
+    net_control: float = float("nan")
 
 
 def seam_colour_difference(mosaic_tif: str | Path, seams_gpkg: str | Path, offset_px: float = 4.0,
                            spacing_px: float = 4.0, box_px: int = 9, piece: int = 48,
-                           control_px: float = 16.0) -> SeamStep:
+                           control_px: float = 16.0, truth_tif: str | Path | None = None,
+                           offset_m: tuple = (0.0, 0.0)) -> SeamStep:
     """How visible the seams of the written mosaic are, texture aside. Along every border between
     two frames, colours are box-averaged (`box_px`) `offset_px` either side every `spacing_px`; the
     signed difference (first frame minus second) is averaged over pieces of `piece` samples and
     its RGB length taken: an exposure or colour step between the frames keeps its sign along the
     piece while texture averages out. The median over pieces is the seam step; the control is the
-    same measure with both sides moved `control_px` into one region, where there is no seam."""
+    same measure with both sides moved `control_px` into one region, where there is no seam.
+    With `truth_tif` (moved by the mosaic's mean offset `offset_m`, east and north), the truth's
+    signed difference at the same pairs is taken off first (`SeamStep.net`): texture that straddles
+    the seam in the scene itself is not the seam's."""
     import rasterio
     from rasterio.features import rasterize
 
@@ -290,10 +298,14 @@ def seam_colour_difference(mosaic_tif: str | Path, seams_gpkg: str | Path, offse
         tr = src.transform
     ok = img[3] > 0 if img.shape[0] >= 4 else np.ones(img.shape[1:], bool)
     smooth = np.stack([cv2.blur(img[c], (box_px, box_px)) for c in range(3)])
+    if truth_tif is not None:
+        ref = _truth_on(mosaic_tif, truth_tif, offset_m)
+        ok &= ref.min(axis=0) > 5
+        smooth = np.concatenate([smooth, np.stack([cv2.blur(ref[c], (box_px, box_px)) for c in range(3)])])
     full = cv2.erode(ok.astype(np.uint8), np.ones((box_px, box_px), np.uint8)) > 0
     owner = rasterize([(poly, k) for k, (_, poly) in enumerate(regions) if not poly.is_empty], out_shape=ok.shape,
                       transform=tr, fill=-1, dtype="int32")
-    seam, control = [], []
+    seam, control, net, net_control = [], [], [], []
     for k, part in ((k, part) for k, (_, poly) in enumerate(regions) for part in getattr(poly, "geoms", [poly])):
         ring = part.exterior
         if not ring.is_ccw:
@@ -320,10 +332,28 @@ def seam_colour_difference(mosaic_tif: str | Path, seams_gpkg: str | Path, offse
         ct_out, cown_out = look(a + (shift - near) * inward)
         pair = np.where((own_in == k) & (own_out >= 0) & (own_out != k), own_out, -1)
         cpair = np.where((cown_in == k) & (cown_out == k), pair, -1)
-        seam += _pieces(px_in - px_out, pair, piece)
-        control += _pieces(ct_in - ct_out, cpair, piece)
+        d, cd = px_in - px_out, ct_in - ct_out
+        seam += _pieces(d[:, :3], pair, piece)
+        control += _pieces(cd[:, :3], cpair, piece)
+        if truth_tif is not None:
+            net += _pieces(d[:, :3] - d[:, 3:], pair, piece)
+            net_control += _pieces(cd[:, :3] - cd[:, 3:], cpair, piece)
     med = lambda v: float(np.median(v)) if v else float("nan")  # noqa: E731
-    return SeamStep(med(seam), med(control))
+    return SeamStep(med(seam), med(control), med(net), med(net_control))
+
+
+def _truth_on(mosaic_tif: str | Path, truth_tif: str | Path, offset_m: tuple) -> np.ndarray:
+    """The truth orthophoto's RGB (3 x rows x cols float32) on the mosaic's grid, moved by `offset_m`."""
+    import rasterio
+    from rasterio.transform import Affine
+    from rasterio.warp import Resampling, reproject
+
+    with rasterio.open(mosaic_tif) as src, rasterio.open(truth_tif) as ref_src:
+        ref = np.zeros((3, src.height, src.width), np.float32)
+        reproject(ref_src.read([1, 2, 3]).astype(np.float32), ref, src_crs=ref_src.crs, dst_crs=src.crs,
+                  src_transform=Affine.translation(*offset_m) * ref_src.transform,
+                  dst_transform=src.transform, resampling=Resampling.bilinear)
+    return ref
 
 
 def _pieces(diff: np.ndarray, pair: np.ndarray, piece: int) -> list:
