@@ -80,6 +80,7 @@ class SeamOptions:
     min_blob_m2: float = 1.0
     smooth_m: float = 1.25
     search_m: float = 0.5
+    lean: float = 0.25
 
 
 def poly_mask(outline: np.ndarray, r0: int, r1: int, c0: int, c1: int, erode: bool = True) -> np.ndarray:
@@ -199,34 +200,104 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
         for win, found in ex.map(evidence, sorted(pair_windows(labels, _px(o.reach_m, cell_m)).items())):
             if found is not None:
                 raised[win[0]:win[1], win[2]:win[3]] |= found
-    return _blob_owners(frames, labels, raised, o, cell_m)
+    return _blob_owners(frames, labels, raised, o, cell_m, sample)
 
 
 def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions,
-                 cell_m: float) -> np.ndarray:
+                 cell_m: float, sample: Optional[Sampler] = None) -> np.ndarray:
     """Each raised object (`_objects`, grown by the margin) to one frame: among the frames whose
-    nadir cells it touches and that cover all of it, the one nearest it on average (it leans
-    least there); else the one covering most of it, over its part."""
+    nadir cells it touches and that cover all of it, the nearest on average (it leans least there)
+    that holds its lean (`_holds_lean`) and whose own view of it (`_own_view`) stays inside the
+    frame; else the nearest that covers it, else the one covering most of it, over its part. The
+    lock is each object and, where no object lies, its owner's view."""
     owners = np.full(raised.shape, -1, np.int32)
     nadirs = np.array([fr.nadir for fr in frames])
     margin = _px(o.blob_margin_m, cell_m)
     grow = np.ones((2 * margin + 1,) * 2, np.uint8)
     for part, (r0, r1, c0, c1) in _objects(raised, o, cell_m, margin):
         blob = cv2.dilate(part, grow) > 0
-        cells = labels[r0:r1, c0:c1][blob]
-        ks = np.unique(cells[cells >= 0])
+        # what no frame covers (the blob grown past the coverage's edge) cannot be owned: it does not count
+        blob &= labels[r0:r1, c0:c1] >= 0
+        ks = np.unique(labels[r0:r1, c0:c1][blob])
         if not len(ks):
             continue
         rr, cc = np.nonzero(blob)
         covers = {k: poly_mask(frames[k].outline, r0, r1, c0, c1) for k in ks}
         share = {k: covers[k][blob].mean() for k in ks}
-        full = [k for k in ks if share[k] == 1.0]
-        if full:
-            best = min(full, key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
-        else:
+        full = sorted((int(k) for k in ks if share[k] == 1.0),
+                      key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
+        if not full:
             best = max(ks, key=share.get)
-        owners[r0:r1, c0:c1][blob & covers[best]] = best
+            owners[r0:r1, c0:c1][blob & covers[best]] = best
+            continue
+        holds = [k for k in full if _holds_lean(frames[k], blob, (r0, c0), o.lean)] or full[:1]
+        owner, view_win, view = holds[0], (r0, r1, c0, c1), blob
+        for k in holds if sample is not None else ():
+            seen = _own_view(frames, labels, k, blob, (r0, r1, c0, c1), sample, o, cell_m)
+            if k == holds[0] or seen[2]:
+                owner, view_win, view = k, seen[0], seen[1]
+            if seen[2]:
+                break
+        owners[r0:r1, c0:c1][blob] = owner
+        sub = owners[view_win[0]:view_win[1], view_win[2]:view_win[3]]
+        sub[view & (sub < 0)] = owner
     return owners
+
+
+def _holds_lean(fr: SeamFrame, blob: np.ndarray, origin: Tuple[int, int], lean: float) -> bool:
+    """Whether frame `fr` holds its own view of an object (`blob`, top-left `origin` (row, col)) up to
+    `lean` times the flying height tall: its outline pushed away from the frame's nadir by the relief
+    displacement of such a roof (1 / (1 - lean) times the distance) stays inside the frame."""
+    contours, _ = cv2.findContours(blob.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    pts = np.concatenate([c.reshape(-1, 2) for c in contours]).astype(np.float64) + [origin[1], origin[0]]
+    swept = fr.nadir + (pts - fr.nadir) / (1.0 - lean)
+    outline = fr.outline.astype(np.float32).reshape(-1, 1, 2)
+    return all(cv2.pointPolygonTest(outline, (float(x), float(y)), True) >= 1.0 for x, y in swept)
+
+
+def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.ndarray, win: Tuple[int, int, int, int],
+              sample: Sampler, o: SeamOptions, cell_m: float):
+    """Frame k's own view of a raised object: the object (`blob` over `win`) and, connected to it
+    and within the lean of an object `lean` times the flying height tall away from k's nadir, where
+    k's colours disagree with another frame's (k shows roof or wall where that frame shows ground).
+    Returns (window, mask, whether the view stays clear of k's border)."""
+    r0, r1, c0, c1 = win
+    rr, cc = np.nonzero(blob)
+    nad = frames[k].nadir
+    reach = int(math.ceil(o.lean / (1 - o.lean) * float(np.hypot(cc + c0 - nad[0], rr + r0 - nad[1]).max()))) + 1
+    h, w = labels.shape
+    v0, v1, u0, u1 = max(0, r0 - reach), min(h, r1 + reach), max(0, c0 - reach), min(w, c1 + reach)
+    big = np.zeros((v1 - v0, u1 - u0), bool)
+    big[r0 - v0:r1 - v0, c0 - u0:c1 - u0] = blob
+    cov_k = poly_mask(frames[k].outline, v0, v1, u0, u1)
+    cells = labels[v0:v1, u0:u1]
+    others = [j for j in np.unique(cells[cells >= 0]) if j != k]
+    ks = _kernel(o.smooth_m, cell_m)
+    img_k = sample(k, v0, v1, u0, u1)
+    alone = np.zeros_like(cov_k)
+    for j in others:
+        cov = cov_k & poly_mask(frames[j].outline, v0, v1, u0, u1)
+        if cov.sum() < 16:
+            continue
+        diff = np.linalg.norm(cv2.GaussianBlur(img_k - sample(j, v0, v1, u0, u1), (ks, ks), 0), axis=2)
+        alone |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+    # within the lean: pixels p whose point pulled toward k's nadir, p -> nadir + (p - nadir) / t for
+    # 1 <= t <= 1 / (1 - lean), lands on the object (the roofs' relief displacement from k)
+    yy, xx = np.mgrid[v0:v1, u0:u1].astype(np.float32)
+    lean_zone = np.zeros_like(big)
+    for t in np.linspace(1.0, 1.0 / (1.0 - o.lean), 6)[1:]:
+        qx, qy = nad[0] + (xx - nad[0]) / t - u0, nad[1] + (yy - nad[1]) / t - v0
+        lean_zone |= cv2.remap(big.astype(np.uint8), qx.astype(np.float32), qy.astype(np.float32), cv2.INTER_NEAREST,
+                               borderValue=0) > 0
+    from scipy import ndimage
+
+    cand = big | (alone & lean_zone)
+    lab, _ = ndimage.label(cand)
+    view = np.isin(lab, np.unique(lab[big]))
+    view = ndimage.binary_fill_holes(cv2.morphologyEx(view.astype(np.uint8), cv2.MORPH_CLOSE,
+                                                      np.ones((ks, ks), np.uint8))) & cov_k
+    edge = cv2.erode(cov_k.astype(np.uint8), np.ones((3, 3), np.uint8)) == 0
+    return (v0, v1, u0, u1), view, not bool((view & edge).any())
 
 
 def _px(metres: float, cell_m: float) -> int:
