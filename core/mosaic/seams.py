@@ -66,7 +66,9 @@ class SeamOptions:
     (m) kept between a raised object and a seam; blobs whose convex hull is at most
     `hull_ratio` times their area are made convex; blobs under `min_blob_m2` are ignored; colour
     differences are smoothed and masks closed over `smooth_m`; the search runs on a grid of cells
-    at least `search_m` (m) wide."""
+    at least `search_m` (m) wide; `lean` is the height (x the flying height) of the tallest object
+    whose lean the owner must hold; a blob no frame covers whole goes to the nearest-nadir frame
+    covering at least `near_full` of it."""
 
     band_m: float = 10.0
     reach_m: float = 25.0
@@ -81,6 +83,7 @@ class SeamOptions:
     smooth_m: float = 1.25
     search_m: float = 0.5
     lean: float = 0.25
+    near_full: float = 0.9
 
 
 def poly_mask(outline: np.ndarray, r0: int, r1: int, c0: int, c1: int, erode: bool = True) -> np.ndarray:
@@ -224,11 +227,17 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
         rr, cc = np.nonzero(blob)
         covers = {k: poly_mask(frames[k].outline, r0, r1, c0, c1) for k in ks}
         share = {k: covers[k][blob].mean() for k in ks}
-        full = sorted((int(k) for k in ks if share[k] == 1.0),
-                      key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
+        near = sorted((int(k) for k in ks), key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
+        full = [k for k in near if share[k] == 1.0]
         if not full:
-            best = max(ks, key=share.get)
+            # no frame covers it all (objects merged across a coverage edge): the nearest of those
+            # covering nearly all of it over its part, the rest to the frame covering most of the rest
+            best = next((k for k in near if share[k] >= o.near_full), max(ks, key=share.get))
             owners[r0:r1, c0:c1][blob & covers[best]] = best
+            rest = blob & ~covers[best]
+            if rest.any():
+                other = max(ks, key=lambda k: covers[k][rest].sum())
+                owners[r0:r1, c0:c1][rest & covers[other]] = other
             continue
         holds = [k for k in full if _holds_lean(frames[k], blob, (r0, c0), o.lean)] or full[:1]
         owner, view_win, view = holds[0], (r0, r1, c0, c1), blob
