@@ -278,6 +278,20 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
     v0, v1, u0, u1 = max(0, r0 - reach), min(h, r1 + reach), max(0, c0 - reach), min(w, c1 + reach)
     big = np.zeros((v1 - v0, u1 - u0), bool)
     big[r0 - v0:r1 - v0, c0 - u0:c1 - u0] = blob
+    # the lean: pixels p whose point pulled toward k's nadir, p -> nadir + (p - nadir) / t for
+    # 1 <= t <= 1 / (1 - lean), lands on the object (the roofs' relief displacement from k)
+    yy, xx = np.mgrid[v0:v1, u0:u1].astype(np.float32)
+    lean_zone = np.zeros_like(big)
+    for t in np.linspace(1.0, 1.0 / (1.0 - o.lean), 6)[1:]:
+        qx, qy = nad[0] + (xx - nad[0]) / t - u0, nad[1] + (yy - nad[1]) / t - v0
+        lean_zone |= cv2.remap(big.astype(np.uint8), qx.astype(np.float32), qy.astype(np.float32), cv2.INTER_NEAREST,
+                               borderValue=0) > 0
+    # the colours are compared only over the object and its lean (plus a frame of 2 pixels)
+    rows, cols = np.nonzero((big | lean_zone).any(axis=1))[0], np.nonzero((big | lean_zone).any(axis=0))[0]
+    a0, a1 = max(0, int(rows[0]) - 2), min(v1 - v0, int(rows[-1]) + 3)
+    b0, b1 = max(0, int(cols[0]) - 2), min(u1 - u0, int(cols[-1]) + 3)
+    big, lean_zone = big[a0:a1, b0:b1], lean_zone[a0:a1, b0:b1]
+    v0, v1, u0, u1 = v0 + a0, v0 + a1, u0 + b0, u0 + b1
     cov_k = poly_mask(frames[k].outline, v0, v1, u0, u1)
     cells = labels[v0:v1, u0:u1]
     others = [j for j in np.unique(cells[cells >= 0]) if j != k]
@@ -290,14 +304,6 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
             continue
         diff = np.linalg.norm(cv2.GaussianBlur(img_k - sample(j, v0, v1, u0, u1), (ks, ks), 0), axis=2)
         alone |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
-    # within the lean: pixels p whose point pulled toward k's nadir, p -> nadir + (p - nadir) / t for
-    # 1 <= t <= 1 / (1 - lean), lands on the object (the roofs' relief displacement from k)
-    yy, xx = np.mgrid[v0:v1, u0:u1].astype(np.float32)
-    lean_zone = np.zeros_like(big)
-    for t in np.linspace(1.0, 1.0 / (1.0 - o.lean), 6)[1:]:
-        qx, qy = nad[0] + (xx - nad[0]) / t - u0, nad[1] + (yy - nad[1]) / t - v0
-        lean_zone |= cv2.remap(big.astype(np.uint8), qx.astype(np.float32), qy.astype(np.float32), cv2.INTER_NEAREST,
-                               borderValue=0) > 0
     from scipy import ndimage
 
     cand = big | (alone & lean_zone)
