@@ -15,7 +15,7 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
-from uavmosaic.core.mosaic.seams import neighbour_pairs, pair_windows
+from uavmosaic.core.mosaic.seams import SeamFrame, _holds_lean, neighbour_pairs, pair_windows
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -44,8 +44,10 @@ def runs(town, tmp_path_factory):
     out = {}
     for k, r in res.items():
         acc = raster_accuracy(r.output, town.orthophoto)  # seams judged against the content, not the GPS offset
-        out[k] = (r, seam_crossing(r.seams, town.out_dir, offset_m=(acc.mean_dx_m, acc.mean_dy_m)),
-                  seam_colour_difference(r.output, r.seams), photometric_unevenness(r.output, town.orthophoto))
+        off = (acc.mean_dx_m, acc.mean_dy_m)
+        out[k] = (r, seam_crossing(r.seams, town.out_dir, offset_m=off),
+                  seam_colour_difference(r.output, r.seams, truth_tif=town.orthophoto, offset_m=off),
+                  photometric_unevenness(r.output, town.orthophoto))
     return out
 
 
@@ -74,7 +76,9 @@ def test_seam_colour_step_is_measured_against_its_floor(runs):
     reduction is not reached (voronoi's seams already sit near the texture floor); bench/seams.py
     prints the figures."""
     old, new = runs["voronoi"][2], runs["graphcut"][2]
-    print(f"colour step: voronoi {old.seam:.2f} (floor {old.control:.2f}), graphcut {new.seam:.2f} (floor {new.control:.2f})")
+    print(f"colour step: voronoi {old.seam:.2f} (floor {old.control:.2f}, net {old.net:.2f} / {old.net_control:.2f}), "
+          f"graphcut {new.seam:.2f} (floor {new.control:.2f}, net {new.net:.2f} / {new.net_control:.2f})")
+    assert np.isfinite(old.net) and np.isfinite(new.net)
     assert old.control > 0 and new.control > 0
     assert new.seam <= 1.25 * old.seam
     assert new.seam <= 7.5
@@ -124,6 +128,48 @@ def test_crossing_sees_a_seam_through_the_leaning_roof(town, tmp_path):
     whole = both.convex_hull.buffer(2.0)
     clean = seam_crossing(_layer(tmp_path / "clean.gpkg", [(near.name, whole), (other.name, outer)], crs), fl)
     assert (clean.raised, clean.crossed) == (1, 0)
+
+
+def _raster(path, rgb, crs="EPSG:32633"):
+    from rasterio.transform import from_origin
+
+    h, w = rgb.shape[:2]
+    with rasterio.open(path, "w", driver="GTiff", width=w, height=h, count=4, dtype="uint8", crs=crs,
+                       transform=from_origin(500000.0, 5000000.0, 0.1, 0.1)) as dst:
+        dst.write(np.clip(rgb, 0, 255).astype(np.uint8).transpose(2, 0, 1), [1, 2, 3])
+        dst.write(np.full((h, w), 255, np.uint8), 4)
+    return str(path)
+
+
+def test_net_colour_step_takes_off_the_scenes_own_texture(tmp_path):
+    """A seam along a field edge of the scene: the old measure sees the edge itself, the net one
+    (the truth's difference taken off) sees nothing; a 10 % exposure step on one side is seen."""
+    rng = np.random.default_rng(5)
+    truth = np.where(np.arange(240)[None, :, None] < 120, 90.0, 150.0) + rng.normal(0, 6, (400, 240, 3))
+    ref = _raster(tmp_path / "truth.tif", truth)
+    left, right = box(500000.0, 4999960.0, 500012.0, 5000000.0), box(500012.0, 4999960.0, 500024.0, 5000000.0)
+    seams = _layer(tmp_path / "s.gpkg", [("a.jpg", left), ("b.jpg", right)], "EPSG:32633")
+    same = seam_colour_difference(_raster(tmp_path / "same.tif", truth), seams, truth_tif=ref)
+    assert same.seam > 50  # the field edge, not a seam
+    assert same.net < 1.0
+    stepped = truth.copy()
+    stepped[:, 120:] *= 1.1
+    step = seam_colour_difference(_raster(tmp_path / "step.tif", stepped), seams, truth_tif=ref)
+    # 10 % of 150 in each channel; the 9-pixel boxes 4 pixels off the seam reach one column across it on one side
+    assert abs(step.net - 8 / 9 * np.sqrt(3) * 15.0) < 1.0
+    assert step.net_control < 1.0 and step.net > 10 * step.net_control
+
+
+def test_owner_must_hold_the_lean():
+    """An object near a frame's edge leans out of it (a roof a quarter of the flying height up is
+    pushed 1/3 of its distance further from the nadir): that frame does not hold it; nearer its
+    nadir it does."""
+    fr = SeamFrame(np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0], [0.0, 100.0]]), np.array([50.0, 50.0]),
+                   np.array([50.0, 50.0]))
+    blob = np.ones((6, 6), bool)
+    assert _holds_lean(fr, blob, (45, 60), 0.25)  # x 60-65: the roof at most at 70
+    assert not _holds_lean(fr, blob, (45, 85), 0.25)  # x 85-90: the roof reaches 103, outside
+    assert _holds_lean(fr, blob, (45, 85), 0.1)  # a lower object: 94
 
 
 def test_channel_gains_even_out_the_mosaic(runs):
