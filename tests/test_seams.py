@@ -61,19 +61,22 @@ def test_graphcut_seams_cross_fewer_raised_objects(runs):
     assert new.raised == old.raised == dp.raised
     assert new.share < old.share
     assert dp.share < old.share
-    # measured with 4 m cores: graphcut 2 / 11, dp 3 / 11 on both stacks (voronoi 7 / 11); with 2 m cores graphcut
-    # 1 / 11 on Debian, 3 / 11 on PyPI, dp 2 / 11 on both;
+    # measured with the owner holding the lean and the lock grown by its view: graphcut 2 / 11, dp 2 / 11 on
+    # Debian and PyPI (voronoi 7 / 11); before, with 4 m cores, graphcut 2 / 11, dp 3 / 11 on both stacks;
     # issue target 5 %, see test_crossing_sees_a_seam_through_the_leaning_roof
     assert new.share <= 0.3
+    assert dp.share <= 0.3
 
 
 def test_seam_colour_step_is_measured_against_its_floor(runs):
     """The colour step across seams (signed, averaged along the seam so texture cancels) and the
-    same measure inside the regions. Measured with 4 m cores: voronoi + feather 5.95, graph cut +
-    multiband + channels 5.39 on Debian (PyPI: 5.57 and 6.07); before, with 2 m cores, 5.7 and 6.8
-    on Debian (PyPI: 5.9 and 5.2): the seams that
-    go around buildings run over ground and are about as visible as voronoi's. The issue's 50 %
-    reduction is not reached (voronoi's seams already sit near the texture floor); bench/seams.py
+    same measure inside the regions. Measured this round: voronoi + feather 5.51 (floor 6.07), graph
+    cut + multiband + channels 5.60 (floor 5.40) on Debian (PyPI: 4.88 / 5.13 and 5.35 / 5.52); with
+    the truth's own difference at the same pixel pairs taken off (`net`): 4.39 (floor 3.22) and
+    2.42 (floor 2.78) on Debian (PyPI: 4.37 / 3.31 and 2.33 / 3.23).
+    Before, with 4 m cores, 5.95 and 5.39 on Debian (PyPI: 5.57 and 6.07): the seams that go around
+    buildings run over ground and are about as visible as voronoi's. The issue's 50 % reduction is
+    not reached (the seams sit at the floor the mosaic's own misregistration leaves); bench/seams.py
     prints the figures."""
     old, new = runs["voronoi"][2], runs["graphcut"][2]
     print(f"colour step: voronoi {old.seam:.2f} (floor {old.control:.2f}, net {old.net:.2f} / {old.net_control:.2f}), "

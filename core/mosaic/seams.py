@@ -8,8 +8,10 @@ combines the colour difference of the two frames, a term for distance from the b
 hard constraint for raised objects. Off-plane evidence is where neighbouring frames disagree in
 colour (every cell's frame against each neighbour, so an object's outline closes), or stand
 clearly above the solved ground. The evidence is closed, filled and split into objects, and each
-object is given whole to the nearest-nadir frame that covers it before the cuts run, so the
-seams go around it and it is sampled from its most vertical view.
+object is given whole, before the cuts run, to the nearest-nadir frame that covers it and holds
+its lean (the roof of a tall object is pushed away from each nadir by relief displacement), so the
+seams go around it and it is sampled from its most vertical view. The lock grows by that frame's
+own view of the object: within its lean, where its colours disagree with another frame's.
 """
 from __future__ import annotations
 
