@@ -67,7 +67,8 @@ if len(sys.argv) < 7 or sys.argv[6] == "why":
     acc = raster_accuracy(out, fl + "/truth/orthophoto.tif")
     raw = seam_crossing(r.seams, fl)
     c = seam_crossing(r.seams, fl, offset_m=(acc.mean_dx_m, acc.mean_dy_m))
-    step = seam_colour_difference(out, r.seams, truth_tif=fl + "/truth/orthophoto.tif", offset_m=(acc.mean_dx_m, acc.mean_dy_m))
+    step = seam_colour_difference(out, r.seams, truth_tif=fl + "/truth/orthophoto.tif",
+                                  offset_m=(acc.mean_dx_m, acc.mean_dy_m))
     res.update(raised=c.raised, crossed=c.crossed, footprint=c.footprint_crossed, colour=step.seam, floor=step.control,
                net=step.net, net_floor=step.net_control,
                dx=acc.mean_dx_m, dy=acc.mean_dy_m, raw_raised=raw.raised, raw_crossed=raw.crossed,

@@ -229,7 +229,8 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
         rr, cc = np.nonzero(blob)
         covers = {k: poly_mask(frames[k].outline, r0, r1, c0, c1) for k in ks}
         share = {k: covers[k][blob].mean() for k in ks}
-        near = sorted((int(k) for k in ks), key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
+        near = sorted((int(k) for k in ks),
+                      key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
         full = [k for k in near if share[k] == 1.0]
         if not full:
             # no frame covers it all (objects merged across a coverage edge): the nearest of those
@@ -266,8 +267,8 @@ def _holds_lean(fr: SeamFrame, blob: np.ndarray, origin: Tuple[int, int], lean: 
     return all(cv2.pointPolygonTest(outline, (float(x), float(y)), True) >= 1.0 for x, y in swept)
 
 
-def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.ndarray, win: Tuple[int, int, int, int],
-              sample: Sampler, o: SeamOptions, cell_m: float):
+def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.ndarray,
+              win: Tuple[int, int, int, int], sample: Sampler, o: SeamOptions, cell_m: float):
     """Frame k's own view of a raised object: the object (`blob` over `win`) and, connected to it
     and within the lean of an object `lean` times the flying height tall away from k's nadir, where
     k's colours disagree with another frame's (k shows roof or wall where that frame shows ground).
@@ -299,16 +300,16 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
     others = [j for j in np.unique(cells[cells >= 0]) if j != k]
     ks = _kernel(o.smooth_m, cell_m)
     img_k = sample(k, v0, v1, u0, u1)
-    alone = np.zeros_like(cov_k)
+    differs = np.zeros_like(cov_k)
     for j in others:
         cov = cov_k & poly_mask(frames[j].outline, v0, v1, u0, u1)
         if cov.sum() < 16:
             continue
         diff = np.linalg.norm(cv2.GaussianBlur(img_k - sample(j, v0, v1, u0, u1), (ks, ks), 0), axis=2)
-        alone |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+        differs |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
     from scipy import ndimage
 
-    cand = big | (alone & lean_zone)
+    cand = big | (differs & lean_zone)
     lab, _ = ndimage.label(cand)
     view = np.isin(lab, np.unique(lab[big]))
     view = ndimage.binary_fill_holes(cv2.morphologyEx(view.astype(np.uint8), cv2.MORPH_CLOSE,
