@@ -378,16 +378,11 @@ def photometric_unevenness(mosaic_tif: str | Path, truth_tif: str | Path, sigma_
     the written mosaic. The smoothing is wide against the remaining misregistration, so texture
     cancels; the truth is first moved by the mosaic's mean offset."""
     import rasterio
-    from rasterio.transform import Affine
-    from rasterio.warp import Resampling, reproject
 
     acc = raster_accuracy(mosaic_tif, truth_tif)
-    with rasterio.open(mosaic_tif) as src, rasterio.open(truth_tif) as ref_src:
+    with rasterio.open(mosaic_tif) as src:
         img = src.read().astype(np.float32)
-        ref = np.zeros((3,) + img.shape[1:], np.float32)
-        reproject(ref_src.read([1, 2, 3]).astype(np.float32), ref, src_crs=ref_src.crs, dst_crs=src.crs,
-                  src_transform=Affine.translation(-acc.mean_dx_m, -acc.mean_dy_m) * ref_src.transform,
-                  dst_transform=src.transform, resampling=Resampling.bilinear)
+    ref = _truth_on(mosaic_tif, truth_tif, (acc.mean_dx_m, acc.mean_dy_m))
     ok = ((img[3] > 0 if img.shape[0] >= 4 else True) & (ref.min(axis=0) > 5)).astype(np.float32)
     den = cv2.GaussianBlur(ok, (0, 0), sigma_px) + 1e-6
     inner = cv2.erode(ok, np.ones((int(3 * sigma_px),) * 2, np.uint8)) > 0
