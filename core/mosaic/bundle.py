@@ -21,8 +21,8 @@ from ..camera.model import Camera
 from . import terrain
 from .intrinsics import EXTENDED, LensModel, rays
 from .matching import PairMatch
-from .placement import (Placement, Prior, local_scale_heading, pair_rms, pair_samples, pose_homography, rotation_partials,
-                        rotations, sparse_solve)
+from .placement import (MATCH_CHUNK, Placement, Prior, jacobian_rows, local_scale_heading, normal_sum, pair_rms,
+                        pair_samples, pose_homography, rotation_partials, rotations, sparse_solve)
 from . import transforms
 
 log = logging.getLogger(__name__)
@@ -79,19 +79,6 @@ def _ground_jacobian(q: np.ndarray, idx: np.ndarray, r: np.ndarray, z, R: np.nda
         dd = np.einsum("nij,nj->ni", dR[p_][idx], r)
         J[:, :, 3 + p_] = lever[:, None] * (dd[:, :2] + a * dd[:, 2:3])
     return J
-
-
-def _rows(parts, n_cols: int) -> sparse.csr_matrix:
-    """Jacobian rows of residuals (N, 2), rows 2n + component, from parts (columns (N, w), values
-    (N, 2, w)): every row holds the same number of entries, so the CSR arrays are laid out at once
-    (COO triplets of the 1,000-photo bundle took several hundred MB)."""
-    cols = np.concatenate([np.broadcast_to(c.astype(np.int32)[:, None, :], v.shape) for c, v in parts], 2)
-    vals = np.concatenate([v for _, v in parts], 2)
-    n, _, w = vals.shape
-    out = sparse.csr_matrix((vals.ravel(), cols.ravel(), np.arange(0, 2 * n * w + 1, w, dtype=np.int32)),
-                            shape=(2 * n, n_cols))
-    out.sum_duplicates()  # a height node twice in a row at a one-cell-wide grid's edge
-    return out
 
 
 def _pair_jacobian(pb: "_PoseProblem", q: np.ndarray, z_pair, D: np.ndarray, R: np.ndarray, dR: np.ndarray):
@@ -278,58 +265,68 @@ def _ray_derivatives(camera: Camera, lens: LensModel, theta: np.ndarray, pixels:
     return out
 
 
-def _lens_columns(pb: _PoseProblem, q, z_pair, z_prior, lens: LensModel, theta, r0, wp, g0, wg):
-    """Dense Jacobian columns of the pair and prior residuals over the free camera parameters."""
+def _lens_pair_columns(pb: _PoseProblem, q, z_pair, lens: LensModel, theta, r0, wp) -> np.ndarray:
+    """Dense Jacobian columns (N, 2, P) of the weighted pair residuals over the P free camera parameters."""
     di = _ray_derivatives(pb.camera, lens, theta, pb.DI, pb.RI)
     dj = _ray_derivatives(pb.camera, lens, theta, pb.DJ, pb.RJ)
-    dr = _ray_derivatives(pb.camera, lens, theta, pb.PR_UV, pb.PR_R) if len(pb.PR_C) else None
-    cols_pair, cols_prior = [], []
+    cols = []
     for p_, h in enumerate(lens.steps()):
         t = theta.copy()
         t[p_] += h
-        moved = replace(pb, camera=lens.camera(t), RI=pb.RI + h * di[p_], RJ=pb.RJ + h * dj[p_],
-                        PR_R=pb.PR_R + h * dr[p_] if dr is not None else pb.PR_R)
-        cols_pair.append(((moved.pair_res(q, q, z_pair) - r0) / h * wp[:, None]).ravel())
-        cols_prior.append(((moved.prior_res(q, z_prior) - g0) / h * wg[:, None]).ravel())
-    return np.stack(cols_pair, 1), np.stack(cols_prior, 1).reshape(-1, len(theta))
+        moved = replace(pb, camera=lens.camera(t), RI=pb.RI + h * di[p_], RJ=pb.RJ + h * dj[p_])
+        cols.append((moved.pair_res(q, q, z_pair) - r0) / h * wp[:, None])
+    return np.stack(cols, 2)
 
 
-def _pose_system(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_pair, z_prior, wi, ni,
-                 lens: Optional[LensModel] = None, theta: Optional[np.ndarray] = None):
-    """Weighted Jacobian and residual vector of one Gauss-Newton step over poses, height nodes and
-    (with `lens`) the free camera parameters, in that column order."""
+def _lens_prior_columns(pb: _PoseProblem, q, z_prior, lens: LensModel, theta, g0, wg) -> np.ndarray:
+    """Dense Jacobian columns (N, 2, P) of the weighted prior residuals over the P free camera parameters."""
+    dr = _ray_derivatives(pb.camera, lens, theta, pb.PR_UV, pb.PR_R)
+    cols = []
+    for p_, h in enumerate(lens.steps()):
+        t = theta.copy()
+        t[p_] += h
+        moved = replace(pb, camera=lens.camera(t), PR_R=pb.PR_R + h * dr[p_])
+        cols.append((moved.prior_res(q, z_prior) - g0) / h * wg[:, None])
+    return np.stack(cols, 2)
+
+
+def _match_rows(pb: _PoseProblem, q: np.ndarray, grid, z_pair, wi, ni, lens: Optional[LensModel],
+                theta: Optional[np.ndarray], R: np.ndarray, dR: np.ndarray, n_par: int):
+    """Weighted Jacobian rows (one CSR block, two rows per sampled match) and residuals of the matches of `pb`, with
+    `R`, `dR` the poses' rotation_partials; columns as in _normal_equations."""
     nf, k = q.shape
-    m = len(pb.CI)
-    n_theta = len(theta) if lens is not None else 0
-    n_geo = k * nf + (grid.size if grid is not None else 0)
-    n_par = n_geo + n_theta
     r0 = pb.pair_res(q, q, z_pair)
     wp = _irls_weights(r0, pb.robust_scale)
-    R, dR = rotation_partials(q)
     Ji, Jj = _pair_jacobian(pb, q, z_pair, r0, R, dR)
     frame = np.arange(k)
-    pair_parts = [(pb.CI[:, None] * k + frame, Ji * wp[:, None, None]), (pb.CJ[:, None] * k + frame, Jj * wp[:, None, None])]
+    parts = [(pb.CI[:, None] * k + frame, Ji * wp[:, None, None]), (pb.CJ[:, None] * k + frame, Jj * wp[:, None, None])]
     if grid is not None:  # d r / d z_node = -(a_i - a_j) * nrm * bilinear weight
         da = -(_slopes(q, pb.CI, pb.RI) - _slopes(q, pb.CJ, pb.RJ)) * (pb.pair_norm(q, q) * wp)[:, None]
-        pair_parts.append((k * nf + ni, da[:, :, None] * wi[:, None, :]))
-    g0 = pb.prior_res(q, z_prior)
-    wg = _irls_weights(g0, pb.robust_scale)
-    prior_parts = [(pb.PR_C[:, None] * k + frame, _prior_jacobian(pb, q, z_prior, R, dR) * wg[:, None, None])] \
-        if len(pb.PR_C) else []
+        parts.append((k * nf + ni, da[:, :, None] * wi[:, None, :]))
     if lens is not None:
-        lp, lg = _lens_columns(pb, q, z_pair, z_prior, lens, theta, r0, wp, g0, wg)
-        lens_cols = n_geo + np.arange(n_theta)
-        pair_parts.append((np.broadcast_to(lens_cols, (m, n_theta)), lp.reshape(m, 2, n_theta)))
-        if prior_parts:
-            prior_parts.append((np.broadcast_to(lens_cols, (len(pb.PR_C), n_theta)), lg.reshape(-1, 2, n_theta)))
-    pair_block = _rows(pair_parts, n_par)
-    prior_block = _rows(prior_parts, n_par) if prior_parts else None
-    blocks, rhs = [pair_block], [(r0 * wp[:, None]).ravel()]
-    if prior_block is not None:
-        blocks.append(prior_block)
+        n_theta = len(theta)
+        parts.append((np.broadcast_to(n_par - n_theta + np.arange(n_theta), (len(pb.CI), n_theta)),
+                      _lens_pair_columns(pb, q, z_pair, lens, theta, r0, wp)))
+    return [jacobian_rows(parts, n_par)], [(r0 * wp[:, None]).ravel()]
+
+
+def _prior_rows(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_prior, lens: Optional[LensModel],
+                theta: Optional[np.ndarray], R: np.ndarray, dR: np.ndarray, n_par: int):
+    """Weighted Jacobian rows (CSR blocks) and residuals of the position priors and the weak priors (_regularisers)."""
+    k = q.shape[1]
+    blocks, rhs = [], []
+    if len(pb.PR_C):
+        g0 = pb.prior_res(q, z_prior)
+        wg = _irls_weights(g0, pb.robust_scale)
+        parts = [(pb.PR_C[:, None] * k + np.arange(k), _prior_jacobian(pb, q, z_prior, R, dR) * wg[:, None, None])]
+        if lens is not None:
+            n_theta = len(theta)
+            parts.append((np.broadcast_to(n_par - n_theta + np.arange(n_theta), (len(pb.PR_C), n_theta)),
+                          _lens_prior_columns(pb, q, z_prior, lens, theta, g0, wg)))
+        blocks.append(jacobian_rows(parts, n_par))
         rhs.append((g0 * wg[:, None]).ravel())
     _regularisers(pb, q, grid, zn, lens, theta, n_par, blocks, rhs)
-    return sparse.vstack([b.tocsr() for b in blocks]).tocsr(), np.concatenate(rhs)
+    return [b.tocsr() for b in blocks], rhs
 
 
 def _regularisers(pb: _PoseProblem, q, grid, zn, lens, theta, n_par: int, blocks: list, rhs: list) -> None:
@@ -403,10 +400,23 @@ def _objective(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, lens: Opti
     return cost + (_robust_cost(pb.prior_res(q, z_prior), pb.robust_scale) if len(pb.PR_C) else 0.0)
 
 
-def _normal_equations(A: sparse.csr_matrix, r: np.ndarray) -> Tuple[sparse.csc_matrix, np.ndarray]:
-    """A^T A and -A^T r of a Gauss-Newton step: the Jacobian itself (its largest array, 2 rows per
-    sampled match) is released before the solve."""
-    return (A.T @ A).tocsc(), -(A.T @ r)
+def _normal_equations(pb: _PoseProblem, q: np.ndarray, grid, zn: np.ndarray, z_pair, z_prior, wi, ni,
+                      lens: Optional[LensModel] = None, theta: Optional[np.ndarray] = None
+                      ) -> Tuple[sparse.csc_matrix, np.ndarray]:
+    """A^T A and -A^T r of one Gauss-Newton step over poses, height nodes and (with `lens`) the free
+    camera parameters, in that column order; A the weighted Jacobian, r the weighted residuals. The
+    sampled matches' rows (2 per match, 16 to 25 entries each) are built and multiplied MATCH_CHUNK
+    matches at a time: the whole Jacobian and its temporaries took 270 MB at 1,000 photos, growing
+    with the survey, where the normal matrix takes a tenth of that."""
+    nf, k = q.shape
+    n_par = k * nf + len(zn) + (len(theta) if lens is not None else 0)
+    R, dR = rotation_partials(q)
+    N, g = normal_sum(None, np.zeros(n_par), *_prior_rows(pb, q, grid, zn, z_prior, lens, theta, R, dR, n_par))
+    for s in range(0, len(pb.CI), MATCH_CHUNK):
+        part = slice(s, s + MATCH_CHUNK)
+        N, g = normal_sum(N, g, *_match_rows(pb.keeping(part), q, grid, z_pair[part], None if wi is None else wi[part],
+                                             None if ni is None else ni[part], lens, theta, R, dR, n_par))
+    return N, g
 
 
 def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn: Optional[np.ndarray] = None,
@@ -425,8 +435,9 @@ def _solve_poses(pb: _PoseProblem, q: np.ndarray, iterations: int, grid=None, zn
     for _ in range(iterations):
         pbi = pb.with_camera(lens.camera(theta)) if lens is not None else pb
         z_pair, z_prior, wi, ni = _heights_at(pbi, q, grid, zn)
-        N0, g = _normal_equations(*_pose_system(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta))
-        N = N0 + sparse.diags(N0.diagonal() * LM_DAMPING + 1e-12)  # kept for the parameters' uncertainty
+        N0, g = _normal_equations(pbi, q, grid, zn, z_pair, z_prior, wi, ni, lens, theta)
+        if lens is not None:  # kept for the camera parameters' uncertainty (_theta_sigmas)
+            N = N0 + sparse.diags(N0.diagonal() * LM_DAMPING + 1e-12)
         while damping < 1e6:
             step = sparse_solve(N0 + sparse.diags(N0.diagonal() * damping + 1e-12), g)
             trial = (q + step[:k * nf].reshape(nf, k), zn + step[k * nf:n_geo],

@@ -50,6 +50,14 @@ class PairMatch:
     disparity: np.ndarray
     threshold_px: float = 0.0  # the RANSAC threshold it was verified within (full-resolution pixels)
 
+    def without_disparity(self) -> "PairMatch":
+        """The pair without its disparity samples (the first fit's inliers and their vectors, half a
+        pair's memory: 78 MB at 1,000 photos), which only the disparity map layer draws."""
+        return replace(self, disparity_at=NO_POINTS, disparity=NO_POINTS)
+
+
+NO_POINTS = np.zeros((0, 2))
+
 
 def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
                     xy: Optional[np.ndarray], radius: Optional[float]) -> List[Tuple[int, int]]:

@@ -74,15 +74,18 @@ def _extract_one(job) -> Features:
 def _match_group(job) -> List[Optional[PairMatch]]:
     """Verified pairs of frame i with its candidates (a mapper task): its descriptor index built once.
     job = (i, [j...], features of i, [features of j...], [MatchConfig per j], method, principal point,
-    [GPS prior j -> i or None per j], frame size, margin in pixels): the prior limits each search to
-    the predicted overlap. Spilled descriptors are read back here, one frame j at a time."""
-    i, js, fi, fjs, cfgs, method, centre, priors, size, margin = job
+    [GPS prior j -> i or None per j], frame size, margin in pixels, whether to keep the disparity
+    samples): the prior limits each search to the predicted overlap. Spilled descriptors are read
+    back here, one frame j at a time. The disparity samples are dropped here unless the disparity
+    map is asked for: neither this task's result nor the survey's pairs hold them."""
+    i, js, fi, fjs, cfgs, method, centre, priors, size, margin, disparity = job
     if not len(fi.points):
         return [None] * len(js)
     fi = fi.loaded()
     index = build_index(fi, method)
-    return [match_pair(i, j, fi, fj.loaded(), c, index, centre, overlap_query(fj.points, prior, size, margin))
-            for j, fj, c, prior in zip(js, fjs, cfgs, priors)]
+    pairs = [match_pair(i, j, fi, fj.loaded(), c, index, centre, overlap_query(fj.points, prior, size, margin))
+             for j, fj, c, prior in zip(js, fjs, cfgs, priors)]
+    return pairs if disparity else [p and p.without_disparity() for p in pairs]
 
 
 @contextlib.contextmanager
@@ -192,8 +195,8 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     prior = pair_priors(cfg, frames, cam)
     margin = overlap_margin_px(cfg, frames, cam)
     jobs = [(i, js, handle[i], [handle[j] for j in js], [tilted_cfg if tilted[i] or tilted[j] else mcfg for j in js],
-             cfg.method, (cam.cx, cam.cy), [prior(i, j) for j in js], (cam.width, cam.height), margin)
-            for i, js in sorted(groups.items())]
+             cfg.method, (cam.cx, cam.cy), [prior(i, j) for j in js], (cam.width, cam.height), margin,
+             bool(cfg.disparity_map)) for i, js in sorted(groups.items())]
     return [p for grp in mapper.map(_match_group, jobs, mon) for p in grp if p is not None]
 
 

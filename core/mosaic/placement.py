@@ -77,6 +77,34 @@ def components(n: int, pairs: Sequence[PairMatch], usable: Sequence[bool]) -> np
     return np.where(np.asarray(usable), labels, -1)
 
 
+MATCH_CHUNK = 16384  # sampled matches whose Jacobian rows are held at once: the refinements sum their
+# normal equations chunk by chunk (the whole Jacobian and its temporaries grew with the survey, to 180 MB
+# in the similarity refinement and 270 MB in the pose bundle at 1,000 photos)
+
+
+def normal_sum(N, g: np.ndarray, blocks: list, rhs: list):
+    """(N + J^T J, g - J^T r) for the Jacobian rows `blocks` (stacked into J) and their residuals `rhs`
+    (r): the normal equations summed a chunk of rows at a time; N None before the first rows."""
+    if not blocks:
+        return N, g
+    J = sparse.vstack(blocks).tocsr()
+    JtJ = (J.T @ J).tocsc()
+    return (JtJ if N is None else N + JtJ), g - J.T @ np.concatenate(rhs)
+
+
+def jacobian_rows(parts, n_cols: int) -> sparse.csr_matrix:
+    """Jacobian rows of residuals (N, 2), rows 2n + component, from parts (columns (N, w), values
+    (N, 2, w)): every row holds the same number of entries, so the CSR arrays are laid out at once
+    (COO triplets of the 1,000-photo pose bundle took several hundred MB)."""
+    cols = np.concatenate([np.broadcast_to(c.astype(np.int32)[:, None, :], v.shape) for c, v in parts], 2)
+    vals = np.concatenate([v for _, v in parts], 2)
+    n, _, w = vals.shape
+    out = sparse.csr_matrix((vals.ravel(), cols.ravel(), np.arange(0, 2 * n * w + 1, w, dtype=np.int32)),
+                            shape=(2 * n, n_cols))
+    out.sum_duplicates()  # a height node twice in a row at a one-cell-wide grid's edge
+    return out
+
+
 def _params(S: np.ndarray) -> np.ndarray:
     return np.array([S[0, 0], S[1, 0], S[0, 2], S[1, 2]])
 
@@ -160,7 +188,6 @@ def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[in
     q = np.stack([_params(initial[f] @ Finv) for f in frames])
     q_gauge = q[col[gauge]].copy() if gauge is not None else None
     m = len(PI)
-    prow = np.repeat(np.arange(m), k)
 
     def residuals(q):
         s, g = _log_scale_grad(q)
@@ -173,21 +200,26 @@ def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[in
             rg = (np.stack([(dpx * q[PR_C]).sum(1), (dpy * q[PR_C]).sum(1)], 1) - PR_XY) / PR_S[:, None]
         return rp, rg, Di - Dj, nrm, g
 
+    def match_rows(c: slice, rp, D, nrm, g, wp):
+        """Weighted Jacobian rows (x components, then y) and residuals of the sampled matches `c`."""
+        ci, cj, sw = CI[c], CJ[c], np.sqrt(wp[c])
+        rows = np.tile(np.repeat(np.arange(len(ci)), k), 2)
+        cols = np.concatenate([(ci[:, None] * k + np.arange(k)).ravel(), (cj[:, None] * k + np.arange(k)).ravel()])
+        blocks, rhs = [], []
+        for comp, (di, dj) in enumerate(((dix, djx), (diy, djy))):
+            # d r / d q_i = nrm * (dD/dq_i - 0.5 D dlogs_i), d r / d q_j = nrm * (-dD/dq_j - 0.5 D dlogs_j)
+            ji = nrm[c, None] * (di[c] - 0.5 * D[c, comp:comp + 1] * g[ci])
+            jj = nrm[c, None] * (-dj[c] - 0.5 * D[c, comp:comp + 1] * g[cj])
+            vals = np.concatenate([(ji * sw[:, None]).ravel(), (jj * sw[:, None]).ravel()])
+            blocks.append(sparse.csr_matrix((vals, (rows, cols)), shape=(len(ci), k * nf)))
+            rhs.append(rp[c, comp] * sw)
+        return blocks, rhs
+
     for _ in range(iterations):
         rp, rg, D, nrm, g = residuals(q)
         wp = 1.0 / np.sqrt(1.0 + np.sum(rp ** 2, 1) / robust_scale ** 2)
         wg = 1.0 / np.sqrt(1.0 + np.sum(rg ** 2, 1) / robust_scale ** 2) if len(pr) else np.zeros(0)
         blocks, rhs = [], []
-        for comp, (di, dj) in enumerate(((dix, djx), (diy, djy))):
-            # d r / d q_i = nrm * (dD/dq_i - 0.5 D dlogs_i), d r / d q_j = nrm * (-dD/dq_j - 0.5 D dlogs_j)
-            ji = nrm[:, None] * (di - 0.5 * D[:, comp:comp + 1] * g[CI])
-            jj = nrm[:, None] * (-dj - 0.5 * D[:, comp:comp + 1] * g[CJ])
-            sw = np.sqrt(wp)[:, None]
-            vals = np.concatenate([(ji * sw).ravel(), (jj * sw).ravel()])
-            cols = np.concatenate([(CI[:, None] * k + np.arange(k)).ravel(), (CJ[:, None] * k + np.arange(k)).ravel()])
-            rows = np.concatenate([prow, prow])
-            blocks.append(sparse.csr_matrix((vals, (rows, cols)), shape=(m, k * nf)))
-            rhs.append(rp[:, comp] * np.sqrt(wp))
         if len(pr):
             for comp, dp in enumerate((dpx, dpy)):
                 sw = np.sqrt(wg) / PR_S
@@ -199,10 +231,10 @@ def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[in
             c0 = col[gauge] * k
             blocks.append(sparse.csr_matrix((np.full(k, 1e3), (np.arange(k), c0 + np.arange(k))), shape=(k, k * nf)))
             rhs.append((q[col[gauge]] - q_gauge) * 1e3)
-        J = sparse.vstack(blocks).tocsr()
-        r = np.concatenate(rhs)
-        N = (J.T @ J).tocsc()  # sparse: dense, 1,000 frames took 128 MB and O(n^3) per iteration
-        step = sparse_solve(N + sparse.diags(N.diagonal() * 1e-9 + 1e-12), -(J.T @ r))
+        N, b = normal_sum(None, np.zeros(k * nf), blocks, rhs)
+        for s in range(0, m, MATCH_CHUNK):  # the matches' rows a chunk at a time (see normal_sum)
+            N, b = normal_sum(N, b, *match_rows(slice(s, s + MATCH_CHUNK), rp, D, nrm, g, wp))
+        step = sparse_solve(N + sparse.diags(N.diagonal() * 1e-9 + 1e-12), b)
         q = q + step.reshape(nf, k)
         if np.abs(step).max() < 1e-9 * max(1.0, np.abs(q).max()):
             break
