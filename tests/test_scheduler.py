@@ -137,7 +137,9 @@ def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
 
 
 def _extraction_page_faults(path: str) -> int:
-    """Minor page faults of this process over three SIFT feature extractions of the photo at `path`."""
+    """Minor page faults of this process over three SIFT feature extractions of the photo at `path`:
+    the least of five such rounds (a busy machine only adds faults: another thread's allocations, a
+    heap trimmed meanwhile; the mmap threshold's effect is in every round)."""
     import resource
 
     from uavmosaic.core.camera.model import Camera
@@ -146,10 +148,13 @@ def _extraction_page_faults(path: str) -> int:
     img = cv2.imread(path)
     cam = Camera(img.shape[1], img.shape[0], 500.0, 500.0, img.shape[1] / 2, img.shape[0] / 2)
     extract(path, cam)
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
-    for _ in range(3):
-        extract(path, cam)
-    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+    rounds = []
+    for _ in range(5):
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        for _ in range(3):
+            extract(path, cam)
+        rounds.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+    return min(rounds)
 
 
 def test_cluster_tasks_reuse_big_buffers_and_leave_the_environment_as_it_was(flight):

@@ -41,6 +41,13 @@ WORKER_ENV = {"OPENCV_FOR_THREADS_NUM": "1"}
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc mallopt() parameters
 MMAP_THRESHOLD_BYTES = 32 * 2 ** 20
 TRIM_THRESHOLD_BYTES = 2 * MMAP_THRESHOLD_BYTES
+# what dask's processes do besides the tasks, made rarer in a LocalCluster (no dashboard to feed): the
+# statistical profiler sampling every thread every 10 ms, the system monitor (psutil) every 0.5 s, the
+# memory monitor every 0.1 s and the event-loop tick every 20 ms. Measured on 2 idle workers: 0.025 s
+# of CPU per second per worker and 0.038 s in this process by default, 0.0035 and 0.008 with these
+# (about 5 s of CPU in a 200-photo run of 55 s, a tenth of its work)
+QUIET = {"distributed.worker.profile.enabled": False, "distributed.admin.system-monitor.interval": "5s",
+         "distributed.worker.memory.monitor-interval": "1s", "distributed.admin.tick.interval": "1s"}
 _REMOTE = re.compile(r"^(tcp|tls)://[^\s:/]+:(\d+)$")
 
 
@@ -298,9 +305,11 @@ def _environ_kept() -> Iterator[None]:
 @contextlib.contextmanager
 def _local_client(n: int) -> Iterator[Any]:
     distributed = _import_distributed()
+    import dask
+
     _, folder = package_root()
     path = os.pathsep.join([str(folder)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
-    with _environ_kept(), _spawn_executable(worker_python()), \
+    with _environ_kept(), _spawn_executable(worker_python()), dask.config.set(QUIET), \
             distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                      env={"PYTHONPATH": path, **WORKER_ENV}, silence_logs=logging.ERROR) as cluster, \
             distributed.Client(cluster) as client:
