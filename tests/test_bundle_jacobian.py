@@ -84,3 +84,24 @@ def test_symmetric_sparse_solve_matches_dense():
     x = sparse_solve(N, b)
     assert np.allclose(x, np.linalg.solve(N.toarray(), b), rtol=1e-9, atol=1e-12)
     assert np.allclose(sparse_solve(N, b[:, 0]), x[:, 0])
+
+
+def test_normal_equations_summed_by_chunks_are_the_whole_jacobians(monkeypatch):
+    """The normal equations built MATCH_CHUNK matches at a time equal J^T J and -J^T r of the whole
+    weighted Jacobian (each match's rows once: a skipped or repeated chunk would show)."""
+    rng = np.random.default_rng(4)
+    pb, q = _problem(rng, m=61)
+    z = np.zeros(len(pb.CI))
+    zp = np.zeros(len(pb.PR_C))
+    R, dR = rotation_partials(q)
+    n_par = q.size
+    blocks, rhs = bundle._prior_rows(pb, q, None, np.zeros(0), zp, None, None, R, dR, n_par)
+    pair_blocks, pair_rhs = bundle._match_rows(pb, q, None, z, None, None, None, None, R, dR, n_par)
+    J = sparse.vstack(blocks + pair_blocks).toarray()
+    r = np.concatenate(rhs + pair_rhs)
+    assert J.shape[0] == 2 * 61 + 2 * len(pb.PR_C) + 2 * len(q)
+    for chunk in (7, 61, 1000):
+        monkeypatch.setattr(bundle, "MATCH_CHUNK", chunk)
+        N, g = bundle._normal_equations(pb, q, None, np.zeros(0), z, zp, None, None)
+        assert np.allclose(N.toarray(), J.T @ J, rtol=1e-12, atol=1e-12 * np.abs(J.T @ J).max())
+        assert np.allclose(g, -(J.T @ r), rtol=1e-12, atol=1e-12 * np.abs(J.T @ r).max())
