@@ -123,3 +123,28 @@ def test_a_loosely_verified_pair_is_held_to_the_strict_threshold():
     assert MosaicConfig(images="i", output="o.tif").match_config().ransac_px == 6.0
     assert MosaicConfig(images="i", output="o.tif", camera_file="c.json").match_config().ransac_px == 3.0
     assert MosaicConfig(images="i", output="o.tif", self_calibration=False).match_config().ransac_px == 3.0
+
+
+def test_match_frames_keeps_the_disparity_samples_only_for_the_disparity_map(tmp_path):
+    """The pairs hold the first fit's disparity samples (half their memory) only when the disparity
+    map is asked for; everything else about them is the same."""
+    from dataclasses import replace
+
+    from uavmosaic.core.mosaic import pipeline
+    from uavmosaic.core.mosaic.config import MosaicConfig
+    from uavmosaic.core.progress import Monitor
+
+    r = sim.run_simulation(sim.SimulationConfig(width=320, height=240, lines=1, frames_per_line=4, buildings=3,
+                                                water=False, gcp_targets=0, seed=5), tmp_path / "f")
+    cfg = MosaicConfig(images=r.images_dir, output=str(tmp_path / "m.tif"), camera_file=r.camera_json)
+    survey, _, cam = pipeline.read_survey(cfg)
+    feats, usable, _ = pipeline.extract_features(cfg, survey.frames, cam, Monitor())
+    plain = pipeline.match_frames(cfg, survey.frames, feats, usable, cam, Monitor())
+    full = pipeline.match_frames(replace(cfg, disparity_map=str(tmp_path / "d.tif")), survey.frames, feats, usable,
+                                 cam, Monitor())
+    assert len(plain) == len(full) >= 3
+    assert all(len(p.disparity_at) == len(p.disparity) == 0 for p in plain)
+    assert all(len(p.disparity_at) == len(p.disparity) > 0 for p in full)
+    for p, q in zip(plain, full):
+        assert (p.i, p.j, p.inliers, p.confidence) == (q.i, q.j, q.inliers, q.confidence)
+        assert np.array_equal(p.transform, q.transform) and np.array_equal(p.src, q.src)
