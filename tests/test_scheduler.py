@@ -113,8 +113,8 @@ def test_tiles_plan_covers_the_grid_once_in_even_blocks(tmp_path):
 
 
 def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
-    """On a cluster the client holds light copies (no descriptors) and futures; matching on the
-    futures verifies the in-process pairs."""
+    """On a cluster the client holds light copies (thumbnail and sharpness: no keypoints or descriptors)
+    and futures; matching on the futures verifies the in-process pairs."""
     from uavmosaic.core.mosaic import pipeline
     from uavmosaic.core.mosaic.cluster import Scheduler, open_mapper
     from uavmosaic.core.progress import Monitor
@@ -127,7 +127,8 @@ def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
     with open_mapper(Scheduler("local", 2)) as mapper:
         feats, held, usable2, _ = pipeline.extract_held(cfg, frames, cam, Monitor(), mapper)
         assert usable2 == usable
-        assert all(f.descriptors is None and len(f.points) == len(r.points) for f, r in zip(feats, ref))
+        assert all(f.descriptors is None and not len(f.points) and np.array_equal(f.thumbnail, r.thumbnail)
+                   and f.sharpness == r.sharpness for f, r in zip(feats, ref))  # only what the gains need
         assert {type(h).__name__ for h in held} == {"Future"}
         pairs = pipeline.match_frames(cfg, frames, held, usable2, cam, Monitor(), mapper)
         full = mapper.gather(held)

@@ -23,7 +23,7 @@ from .cluster import ThreadMapper, open_mapper, parse_scheduler
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
-from .matching import PairMatch, build_index, candidate_pairs, match_pair, overlap_query, prior_to_ground
+from .matching import NO_POINTS, PairMatch, build_index, candidate_pairs, match_pair, overlap_query, prior_to_ground
 from .report import run_report
 from .tiles import composite_tiled
 from .solve import FrameGcp, Solution, gcp_observations, gcp_residuals, place_frames
@@ -114,14 +114,16 @@ def read_survey(cfg: MosaicConfig, paths: Optional[Sequence[str]] = None
 
 
 def _light(feats: Features) -> Features:
-    """What the client keeps of a frame's features on a cluster (a mapper task): all but the descriptors."""
-    return feats.without_descriptors()
+    """What the client keeps of a frame's features (a mapper task on a cluster; in-process once matched):
+    the thumbnail and sharpness the gains and the blur test need, not the keypoints and descriptors
+    (32 KB and 256 KB a photo) only matching reads."""
+    return replace(feats.without_descriptors(), points=NO_POINTS)
 
 
 def extract_held(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: Monitor, mapper=None,
                  spill: Optional[str] = None):
     """extract_features() with the full features left where `mapper` computed them: returns the
-    features by frame index (light copies without descriptors on a cluster), their handles (the
+    features by frame index (light copies on a cluster: thumbnail and sharpness), their handles (the
     features themselves in-process, futures on a cluster, for match_frames), the usable flags and
     the skip reasons. With `spill` (a folder), each frame's descriptors are written there as they
     are computed and read back by the match tasks: memory then holds a few frames' descriptors,
@@ -303,8 +305,8 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None, path
 
             t = time.perf_counter()
             pairs = match_frames(cfg, frames, held, usable, cam, mon.sub(0.35, 0.6), mapper)
-        held = None  # the descriptors (here or on the workers) are released once matched
-        feats = [f.without_descriptors() if f is not None else None for f in feats]
+        held = None  # the keypoints and descriptors (here or on the workers) are released once matched
+        feats = [_light(f) if f is not None else None for f in feats]
         mon.check()
         timings["matching"] = time.perf_counter() - t
 
