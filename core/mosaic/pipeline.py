@@ -11,7 +11,6 @@ from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from . import layers
 from . import placement
@@ -311,10 +310,7 @@ def build_orthomosaic(cfg: MosaicConfig, monitor: Optional[Monitor] = None, path
         timings["matching"] = time.perf_counter() - t
 
         t = time.perf_counter()
-        # one BLAS thread: the dense normal equations of the refinement (4n x 4n) gain nothing from two
-        # on 2 cores (measured under load, 40 photos: 1.1-1.2 s CPU against 1.4-1.7 s, wall 11-13 s against 19-22 s)
-        with threadpool_limits(1, "blas"):
-            sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
+        sol = place_frames(cfg, survey, cam, pairs, usable, reasons, gcps)
         timings["placement"] = time.perf_counter() - t
         mon.step(0.65)
         if not sol.transforms:

@@ -16,7 +16,6 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import connected_components
 from scipy.sparse.linalg import splu
-from threadpoolctl import threadpool_limits
 
 from . import terrain
 from . import transforms
@@ -150,13 +149,14 @@ def sparse_solve(N, b):
     symmetric mode (minimum degree on N + N^T, no pivoting: the diagonal of an SPD matrix is a safe
     pivot). Its default, COLAMD ordering with partial pivoting, filled in 2.3x more and took 4x the
     time on the 300-photo terrain bundle (6,343 unknowns: 7.5 M against 3.3 M non-zeros, 1.49 against
-    0.36 s), the same solution to 1e-10. `b` dense, a vector or columns. On one BLAS thread: SuperLU's
-    small dense kernels gain nothing from threads, and on a busy machine (load 16 on 2 cores) Debian's
-    OpenBLAS threads made each solve 0.2 -> 9 s; at load 5 one thread and two take the same time."""
-    with threadpool_limits(1, "blas"):
-        lu = splu(sparse.csc_matrix(N), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                  options={"SymmetricMode": True})
-        return lu.solve(np.asarray(b, float))
+    0.36 s), the same solution to 1e-10. `b` dense, a vector or columns. Run it on one BLAS thread
+    (solve.place_frames holds that limit over the whole placement): SuperLU's small dense kernels gain
+    nothing from threads, and on a busy machine (load 16 on 2 cores) Debian's OpenBLAS threads made each
+    solve 0.2 -> 9 s. The limit is not set here: setting it scans every loaded library, 1.7 ms a call
+    and 57 calls in a 40-photo self-calibration."""
+    lu = splu(sparse.csc_matrix(N), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+              options={"SymmetricMode": True})
+    return lu.solve(np.asarray(b, float))
 
 
 def refine(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: Dict[int, np.ndarray],
