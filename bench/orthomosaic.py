@@ -2,6 +2,7 @@
 
     python bench/orthomosaic.py                 # 42 frames of 1600x1200, ours vs cv2.Stitcher
     python bench/orthomosaic.py --frames 40 --qgis   # also end to end through qgis_process.bin
+    python bench/orthomosaic.py --no-camera     # as a user without a camera file: EXIF camera, self-calibrated
     python bench/orthomosaic.py --scale 100 300 1000 # time and peak memory as the survey grows (640x480, 10 lines)
     python bench/orthomosaic.py --parallax      # dense tall buildings: disparity stage on vs off
 
@@ -62,9 +63,9 @@ from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.simulation.evaluate import evaluate_mosaic
 flight, out, images = sys.argv[1], sys.argv[2], sys.argv[3]
-kw = json.loads(sys.argv[4]) if len(sys.argv) > 4 else {}
+kw = {"camera_file": flight + "/truth/camera.json", **(json.loads(sys.argv[4]) if len(sys.argv) > 4 else {})}
 t = time.perf_counter()
-r = build_orthomosaic(MosaicConfig(images=images, output=out, camera_file=flight + "/truth/camera.json", **kw))
+r = build_orthomosaic(MosaicConfig(images=images, output=out, **kw))
 dt = time.perf_counter() - t
 use = resource.getrusage(resource.RUSAGE_SELF)
 peak, cpu = use.ru_maxrss / 1024, use.ru_utime + use.ru_stime  # before the evaluation's own arrays and CPU
@@ -103,8 +104,9 @@ def _children_cpu() -> float:
     return use.ru_utime + use.ru_stime
 
 
-def through_qgis(flight_dir: Path, images: Path, repeats: int) -> list:
-    """(wall, CPU) seconds of `qgis_process run uavmosaic:build_orthomosaic` (startup included), `repeats` times."""
+def through_qgis(flight_dir: Path, images: Path, repeats: int, camera: bool = True) -> list:
+    """(wall, CPU) seconds of `qgis_process run uavmosaic:build_orthomosaic` (startup included), `repeats` times;
+    with the flight's camera file, or (`camera` False) none, as a user without one."""
     work = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-qgis-"))
     (work / "runtime").mkdir(mode=0o700)
     env = {**os.environ, "QGIS_PLUGINPATH": _package_path(), "QGIS_CUSTOM_CONFIG_PATH": str(work / "profile"),
@@ -113,9 +115,9 @@ def through_qgis(flight_dir: Path, images: Path, repeats: int) -> list:
     times = []
     for k in range(repeats):
         t, c = time.perf_counter(), _children_cpu()
-        done = subprocess.run([QGIS_PROCESS, "run", "uavmosaic:build_orthomosaic", "--", f"INPUT={images}",
-                               f"CAMERA={flight_dir / 'truth' / 'camera.json'}", f"OUTPUT={work / f'q{k}.tif'}"],
-                              env=env, capture_output=True, text=True)
+        cam = [f"CAMERA={flight_dir / 'truth' / 'camera.json'}"] if camera else []
+        done = subprocess.run([QGIS_PROCESS, "run", "uavmosaic:build_orthomosaic", "--", f"INPUT={images}", *cam,
+                               f"OUTPUT={work / f'q{k}.tif'}"], env=env, capture_output=True, text=True)
         times.append((time.perf_counter() - t, _children_cpu() - c) if done.returncode == 0 else (float("nan"),) * 2)
         if done.returncode != 0:
             print("qgis_process failed: " + (done.stderr.strip().splitlines() or ["?"])[-1])
@@ -169,6 +171,8 @@ def main() -> None:
     ap.add_argument("--parallax", action="store_true",
                     help="flat town of 300 buildings up to 24 m (30%% of the 80 m flying height), seeds 1-3")
     ap.add_argument("--frames", type=int, default=42, help="first N frames of the 3x14 flight (both tools)")
+    ap.add_argument("--no-camera", action="store_true",
+                    help="no camera file (EXIF camera, self-calibrated, as a user without one) instead of the flight's")
     a = ap.parse_args()
     cache = Path(a.cache)
     cache.mkdir(parents=True, exist_ok=True)
@@ -185,16 +189,17 @@ def main() -> None:
     for p in sorted((d / "images").glob("*.jpg"))[:a.frames]:
         if not (subset / p.name).exists():
             (subset / p.name).symlink_to(p)
-    ours = _child(OURS, str(d), str(d / "bench.tif"), str(subset))
+    ours = _child(OURS, str(d), str(d / "bench.tif"), str(subset), json.dumps({"camera_file": None} if a.no_camera else {}))
     if "error" in ours:
         sys.exit(f"build_orthomosaic failed: {ours['error']}")
     fps = ours["placed"] / ours["seconds"]
     print(f"build_orthomosaic: {ours['placed']} frames 1600x1200 in {ours['seconds']:.1f} s = {fps:.2f} frames/s, "
           f"CPU {ours['cpu_s']:.1f} s, peak {ours['peak_mb']:.0f} MB")
+    print("  camera: " + ("none (EXIF, self-calibrated)" if a.no_camera else "the flight's camera file"))
     print("  stages (s): " + ", ".join(f"{k} {v:.1f}" for k, v in ours["timings"].items()))
     print(f"  accuracy: relative {ours['relative_gsd']:.2f} GSD, absolute {ours['absolute_m']:.2f} m "
           f"(GPS only {ours['gps_only_m']:.2f} m)")
-    qgis = through_qgis(d, subset, a.qgis) if a.qgis else []
+    qgis = through_qgis(d, subset, a.qgis, not a.no_camera) if a.qgis else []
     for k, (q, cpu) in enumerate(qgis):
         print(f"qgis_process run {k + 1}: {a.frames} frames in {q:.1f} s = {a.frames / q:.2f} photos/s, CPU {cpu:.1f} s "
               "(startup included)")
