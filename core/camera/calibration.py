@@ -19,6 +19,7 @@ from .model import Camera
 from .undistort import UndistortConfig, undistort_files
 from ..errors import FileFormatError, InputError
 from ..io.metadata import list_photos
+from ..io.pixels import imdecode
 from ..progress import Monitor, as_monitor
 
 log = logging.getLogger(__name__)
@@ -272,7 +273,7 @@ def select_fit(object_points, image_points, size, radial_order: int, tangential:
 
 def _read_grey(path: Path) -> np.ndarray:
     data = np.fromfile(str(path), dtype=np.uint8)
-    img = cv2.imdecode(data, cv2.IMREAD_GRAYSCALE) if data.size else None
+    img = imdecode(data, cv2.IMREAD_GRAYSCALE) if data.size else None
     if img is None:
         raise FileFormatError(f"{path}: not a readable image")
     return img

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..camera.model import Camera
 from ..errors import FileFormatError
+from ..io.pixels import imread
 from ..registry import FEATURES, detector
 
 THUMB = 0.125
@@ -76,7 +77,7 @@ def decode_factor(shrink: float) -> int:
 def read_rgb(path: str, reduce: int = 1) -> np.ndarray:
     """RGB pixels of a photo, decoded at 1/`reduce` of its size (1, 2, 4 or 8: JPEGs are scaled in the
     DCT, several times faster than a full decode and a resize, and box-filtered as well)."""
-    img = cv2.imread(path, REDUCED_COLOR[reduce])
+    img = imread(path, REDUCED_COLOR[reduce])
     if img is None:
         raise FileFormatError(f"{path}: cannot be decoded as an image")
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
@@ -92,9 +93,9 @@ def read_gray(path: str, camera: Camera, megapixels: float) -> Tuple[np.ndarray,
     full) and the working scale of the full photo."""
     s = working_scale(camera.width, camera.height, megapixels)
     reduce = decode_factor(1.0 / s)
-    img = cv2.imread(path, REDUCED_GRAY[reduce])
+    img = imread(path, REDUCED_GRAY[reduce])
     if img is not None and (img.shape[1], img.shape[0]) != (-(-camera.width // reduce), -(-camera.height // reduce)):
-        reduce, img = 1, cv2.imread(path, cv2.IMREAD_GRAYSCALE)  # not the camera's size: scaled from its own
+        reduce, img = 1, imread(path, cv2.IMREAD_GRAYSCALE)  # not the camera's size: scaled from its own
     if img is None:
         raise FileFormatError(f"{path}: cannot be decoded as an image")
     if reduce == 1:

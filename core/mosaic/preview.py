@@ -22,6 +22,7 @@ from . import transforms
 from ..camera.model import Camera
 from ..errors import FileFormatError
 from ..fileio import atomic_path
+from ..io.pixels import imread
 from .composite import OutputGrid, PlacedFrame, composite, frame_outline, grid_for
 
 MOVED_PX = 1.0  # a frame whose outline moved more than this (preview pixels) gets its tile re-composited
@@ -59,7 +60,7 @@ def reduce_photo(path: str, camera: Camera, shrink: float, target: Path) -> Path
     for every tile it is drawn in), decoded reduced by the largest
     power of two not above `shrink` (libjpeg scales while decoding) and resized to `reduced_camera`."""
     power = max([1] + [p for p in REDUCED_FLAGS if p <= shrink])
-    img = cv2.imread(path, REDUCED_FLAGS.get(power, cv2.IMREAD_COLOR))
+    img = imread(path, REDUCED_FLAGS.get(power, cv2.IMREAD_COLOR))
     if img is None:
         raise FileFormatError(f"{path}: cannot be decoded as an image")
     small = reduced_camera(camera, shrink)

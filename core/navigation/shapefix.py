@@ -15,6 +15,7 @@ import numpy as np
 
 from ..camera.model import Camera
 from ..errors import FileFormatError, RegistrationError
+from ..io.pixels import imread
 from .refmap import Fix, ReferenceImage
 
 log = logging.getLogger(__name__)
@@ -50,7 +51,7 @@ def shape_fix(mask: np.ndarray, grid: ReferenceImage, photo: Path, camera: Camer
     crop = mask[r0:max(0, int(row) + half + 1), c0:max(0, int(col) + half + 1)]
     if crop.size == 0 or not crop.any():
         return None
-    bgr = cv2.imread(str(photo), cv2.IMREAD_COLOR)
+    bgr = imread(photo, cv2.IMREAD_COLOR)
     if bgr is None:
         raise FileFormatError(f"{photo}: not a readable image")
     affine = from_origin(grid.x0 + c0 * res, grid.y0 - r0 * res, res, res)

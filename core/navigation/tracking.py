@@ -32,6 +32,7 @@ from ..camera.resolve import resolve_camera
 from ..errors import FileFormatError, InputError
 from ..geo import from_lonlat, utm_crs
 from ..io.metadata import PhotoMeta, list_photos, read_photo_meta
+from ..io.pixels import imread
 from ..io.raster import DemSampler
 from ..progress import Monitor, as_monitor
 from ..registry import FEATURES
@@ -155,7 +156,7 @@ def _gray(path: Path, width: int = 0, min_width: int = 0) -> np.ndarray:
     flag = cv2.IMREAD_GRAYSCALE
     if width and min_width and path.suffix.lower() in (".jpg", ".jpeg"):
         flag = next((f for k, f in REDUCED_READS if width // k >= min_width), flag)
-    img = cv2.imread(str(path), flag)
+    img = imread(path, flag)
     if img is None:
         raise FileFormatError(f"{path}: not a readable image")
     return img

@@ -23,6 +23,7 @@ import numpy as np
 from ..camera.model import Camera, rotation_nadir
 from ..errors import InputError, RegistrationError
 from ..io.raster import open_georaster
+from ..io.pixels import imread
 from ..fileio import atomic_path, write_vector
 from .segmentation import BUILDING, SegmentationConfig, segment_rgb
 
@@ -393,7 +394,7 @@ def match_photo(cfg: PhotoMatchConfig, matches_path: Optional[str] = None,
         raise InputError(f"photo {cfg.photo}: no flight height (no XMP RelativeAltitude); set the height")
     yaw = cfg.yaw if cfg.yaw is not None else (meta.yaw or 0.0)
     camera = _photo_camera(meta, cfg.camera)
-    image = cv2.imread(str(cfg.photo), cv2.IMREAD_COLOR)
+    image = imread(cfg.photo, cv2.IMREAD_COLOR)
     if image is None:
         raise InputError(f"photo {cfg.photo}: cannot be decoded as an image")
     if (image.shape[1], image.shape[0]) != (camera.width, camera.height):
