@@ -67,6 +67,26 @@ def test_mosaic_skips_bad_files_and_records_why(folder: Path, tmp_path: Path) ->
         assert not report[name]["placed"] and words in report[name]["reason"]
 
 
+def test_photo_whose_gps_failed_is_skipped_with_its_distance(flight: sim.SimulationResult, tmp_path: Path) -> None:
+    """A photo whose GPS reads 0, 0 (a receiver without a fix) among good ones: skipped, and the
+    reason says how far it lies from the others, in the report and the footprints layer."""
+    import geopandas as gpd
+    from test_orientation import rewrite_exif
+
+    folder = tmp_path / "photos"
+    shutil.copytree(flight.images_dir, folder)
+    bad = folder / "frame_0003b.jpg"
+    shutil.copy(folder / "frame_0003.jpg", bad)
+    rewrite_exif(bad, lambda exif: exif.get_ifd(0x8825).update({2: (0.0, 0.0, 0.0), 4: (0.0, 0.0, 0.0)}))
+    result = build_orthomosaic(MosaicConfig(images=str(folder), output=str(tmp_path / "m.tif"),
+                                            footprints=str(tmp_path / "f.gpkg"), report=str(tmp_path / "r.json")))
+    assert result.placed == FLIGHT["frames_per_line"] and result.skipped == 1
+    report = {f["file"]: f for f in json.loads(Path(result.report).read_text())["frames"]}
+    layer = gpd.read_file(result.footprints).set_index("file")
+    for reason in (report[bad.name]["reason"], layer.loc[bad.name, "reason"]):
+        assert "no verified overlap" in reason and "km away by GPS" in reason, reason
+
+
 def test_fewer_than_two_usable_photos_fail_up_front(flight: sim.SimulationResult, tmp_path: Path) -> None:
     folder = tmp_path / "photos"
     folder.mkdir()

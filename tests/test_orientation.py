@@ -5,6 +5,7 @@ from __future__ import annotations
 import shutil
 import struct
 from pathlib import Path
+from typing import Callable
 
 import cv2
 import numpy as np
@@ -23,15 +24,15 @@ FLIGHT = dict(seed=11, width=320, height=240, lines=1, frames_per_line=6, buildi
 ROTATED = 6  # "the 0th row is the visual right-hand side": a viewer turns it 90 degrees clockwise
 
 
-def tag_orientation(path: Path, orientation: int) -> None:
-    """Give the photo an EXIF Orientation in place, its JPEG stream untouched (byte for byte): only the
+def rewrite_exif(path: Path, edit: Callable[[Image.Exif], None]) -> None:
+    """Apply `edit` to the photo's EXIF in place, its JPEG stream untouched (byte for byte): only the
     EXIF segment is rewritten, its GPS and camera tags kept."""
     data = path.read_bytes()
     with Image.open(path) as img:
         exif = img.getexif()
         for sub_ifd in (0x8825, 0x8769):  # GPS and Exif IFDs: loaded, so they are written back
             exif.get_ifd(sub_ifd)
-    exif[0x0112] = orientation
+    edit(exif)
     payload = exif.tobytes()
     pos, parts = 2, [data[:2]]
     while data[pos] == 0xFF and data[pos + 1] != 0xDA:  # segments up to the start of scan
@@ -42,6 +43,11 @@ def tag_orientation(path: Path, orientation: int) -> None:
         parts.append(segment)
         pos += 2 + n
     path.write_bytes(b"".join(parts) + data[pos:])
+
+
+def tag_orientation(path: Path, orientation: int) -> None:
+    """Give the photo an EXIF Orientation, its pixels and other tags untouched."""
+    rewrite_exif(path, lambda exif: exif.__setitem__(0x0112, orientation))
 
 
 @pytest.fixture(scope="module")

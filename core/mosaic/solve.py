@@ -76,11 +76,24 @@ def gcp_observations(path: str, survey: Survey) -> Tuple[Survey, List[FrameGcp]]
 
 
 def _skip_unlinked(frames, pairs: Sequence[PairMatch], usable: List[bool], reasons: Dict[int, str]) -> None:
+    """Usable frames in no verified pair are skipped; the reason gives, with GPS, how far the nearest
+    other photo is (a photo whose GPS failed, e.g. at 0, 0, lies thousands of km from the rest)."""
     linked = {p.i for p in pairs} | {p.j for p in pairs}
+    xy = [(k, f.xy) for k, f in enumerate(frames) if f.xy is not None and usable[k]]
     for k in range(len(frames)):
         if usable[k] and k not in linked:
-            reasons[k] = "no verified overlap with any other frame (water, blur or a gap)"
+            reasons[k] = "no verified overlap with any other frame (water, blur or a gap" + _nearest_text(k, frames[k].xy, xy) + ")"
             log.warning("%s skipped: %s", frames[k].name, reasons[k])
+
+
+def _nearest_text(k: int, at: Optional[np.ndarray], xy) -> str:
+    """'; the nearest other photo is D away by GPS' ('' without GPS)."""
+    d = [float(np.hypot(*(at - v))) for j, v in xy if j != k] if at is not None else []
+    if not d:
+        return ""
+    m = min(d)
+    return f"; the nearest other photo is {m / 1000:.1f} km away by GPS" if m >= 1000 else \
+        f"; the nearest other photo is {m:.0f} m away by GPS"
 
 
 def _segments(survey: Survey, seg: np.ndarray, reasons: Dict[int, str]) -> List[int]:
