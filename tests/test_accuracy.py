@@ -17,6 +17,7 @@ from uavmosaic.core.camera.model import Camera
 from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.composite import PlacedFrame, composite, grid_for
 from uavmosaic.core.mosaic.config import MosaicConfig
+from uavmosaic.core.mosaic.intrinsics import hold_centre
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.report import MosaicReport
 
@@ -117,6 +118,31 @@ def test_without_self_calibration_the_same_flight_is_several_pixels_off(unknown_
                                          self_calibration=False, workers=2))
     acc = raster_accuracy(res.output, unknown_lens.orthophoto)
     assert acc.relative_rmse_gsd > 2.0, acc
+
+
+# one strip at 80 m, the simulator's default GPS (1.5 m noise, 1 m bias: about 20 photo pixels)
+STRIP = dict(width=640, height=480, lines=1, frames_per_line=12, seed=31, water=False)
+
+
+def test_principal_point_is_held_only_where_headings_cannot_show_it():
+    """A principal-point offset looks like a common shift when every frame looks the same way."""
+    one_way, serpentine = [10.0, 12.0, 9.0, 11.0] * 3, [10.0, 190.0, 12.0, 191.0] * 3
+    assert hold_centre(one_way, position_sigma_px=20.0, width=640)
+    assert not hold_centre(serpentine, position_sigma_px=20.0, width=640)
+    assert not hold_centre(one_way, position_sigma_px=2.0, width=640)  # high flight: GPS under a pixel or two
+    assert not hold_centre([0.0, 90.0] * 6, position_sigma_px=20.0, width=640)  # cross lines
+
+
+def test_single_strip_without_camera_file_holds_the_principal_point(tmp_path):
+    """One strip, no camera file: solved free, the principal point took up the GPS bias and the
+    written mosaic was 2.09 / 2.31 GSD off the truth (PyPI / Debian); held at the centre, 1.11 / 1.57."""
+    flight = sim.run_simulation(sim.SimulationConfig(**STRIP), tmp_path / "strip")
+    res = build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(tmp_path / "m.tif"), workers=2))
+    report = MosaicReport.load(res.report)
+    assert report.calibration["solved"] and "cx" not in report.calibration["model"], report.calibration
+    acc = raster_accuracy(res.output, flight.orthophoto)
+    print("single strip, self-calibrated:", acc.line())
+    assert res.placed == STRIP["frames_per_line"] and acc.relative_rmse_gsd <= 1.8, acc
 
 
 def test_overlapping_windows_measure_the_true_shift_on_both_stacks():

@@ -19,7 +19,7 @@ from scipy import sparse
 
 from ..camera.model import Camera
 from . import terrain
-from .intrinsics import EXTENDED, LensModel, rays
+from .intrinsics import LensModel, rays
 from .matching import PairMatch
 from .placement import (MATCH_CHUNK, Placement, Prior, jacobian_rows, local_scale_heading, normal_sum, pair_rms,
                         pair_samples, pose_homography, rotation_partials, rotations, sparse_solve)
@@ -516,14 +516,14 @@ def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations
         return free, _solve_poses(free, start.q, iterations), Calibration(None, lens.free, why, cost0, cost1)
     model, theta, chosen, cost = lens.free, state.theta, state, cost1
     if lens.free[0] == "f":
-        ext = replace(lens, free=EXTENDED, start=lens.camera(state.theta, lens.start.source))
+        ext = replace(lens, free=lens.extended(), start=lens.camera(state.theta, lens.start.source))
         est = _solve_poses(pb, state.q, iterations, lens=ext)
         cost_ext = _robust_cost(pb.with_camera(ext.camera(est.theta)).pair_res(est.q, est.q, est.z_pair),
                                 pb.robust_scale)
         log.debug("lens model selection: robust cost %.1f (%s) vs %.1f (%s)", cost1, "+".join(lens.free),
-                  cost_ext, "+".join(EXTENDED))
+                  cost_ext, "+".join(ext.free))
         if np.all(np.isfinite(est.theta)) and cost_ext < EXTEND_GAIN * cost1:
-            model, theta, chosen, cost, lens = EXTENDED, est.theta, est, cost_ext, ext
+            model, theta, chosen, cost, lens = ext.free, est.theta, est, cost_ext, ext
             sig = _theta_sigmas(est, len(est.theta))
     camera = lens.camera(theta)
     log.info("self-calibrated camera (%s): f %.1f px (start %.1f), cx %.1f, cy %.1f, k1 %.4f, k2 %.4f; "

@@ -8,7 +8,7 @@ principal point near the image centre, mild distortion.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Tuple
+from typing import Sequence, Tuple
 
 import numpy as np
 
@@ -17,6 +17,24 @@ from ..camera.model import Camera
 BASE = ("f", "cx", "cy", "k1", "k2")
 EXTENDED = BASE + ("k3", "p1", "p2")
 NO_SCALE = ("cx", "cy", "k1", "k2")  # without a height or scale, f trades off against the heights
+CENTRE = ("cx", "cy")
+MIN_HEADING_SPREAD = 0.4  # 1 - R^2 of the frames' headings: a tenth of them flown the other way, or two
+# perpendicular groups of lines (0.5); a single strip, or lines flown with a locked heading, have about 0
+USUAL_CENTRE_OFFSET = 0.01  # of the image width: how far a camera's principal point usually is from the centre
+
+
+def hold_centre(headings_deg: Sequence[float], position_sigma_px: float, width: int) -> bool:
+    """Whether the principal point is better held at the image centre than solved. An offset of it
+    turns every ray by the same angle in the camera's frame, so frames that all look about the same
+    way (1 - R^2 of their headings under MIN_HEADING_SPREAD, R their mean resultant length: one
+    strip, or lines flown with a locked heading) see it as one shift of the whole survey, as a common
+    error of their positions (a GPS bias) does. Solved there, it takes up that error; when the
+    positions' sigma in photo pixels exceeds a camera's usual offset, the centre errs less. Single
+    strips of the simulator at 80 m (GPS 20 px): solved, 22-96 px off and the mosaic 3.3-7.2 GSD off,
+    held 1.1-1.4 GSD (1.0-1.1 with the camera file); at 1000 m (GPS 2 px) solving stays right."""
+    h = np.radians(np.asarray(headings_deg, float))
+    spread = 1.0 - (np.mean(np.cos(h)) ** 2 + np.mean(np.sin(h)) ** 2) if h.size else 0.0
+    return bool(spread < MIN_HEADING_SPREAD and position_sigma_px > USUAL_CENTRE_OFFSET * width)
 
 
 @dataclass(frozen=True)
@@ -29,6 +47,14 @@ class LensModel:
     centre_sigma: float = 0.02  # relative to the image width
     radial_sigma: float = 0.3
     tangential_sigma: float = 0.01
+
+    def without(self, names: Sequence[str]) -> "LensModel":
+        """The same model with `names` held at their start values."""
+        return replace(self, free=tuple(n for n in self.free if n not in names))
+
+    def extended(self) -> Tuple[str, ...]:
+        """The free parameters with k3, p1 and p2 added (the model selection's larger model)."""
+        return tuple(n for n in EXTENDED if n in self.free or n not in BASE)
 
     def values(self, camera: Camera) -> np.ndarray:
         """The free parameters of `camera` as a vector (f is the mean focal length)."""

@@ -18,7 +18,7 @@ from . import bundle
 from . import placement
 from . import transforms
 from .config import MosaicConfig
-from .intrinsics import BASE, NO_SCALE, LensModel
+from .intrinsics import BASE, CENTRE, NO_SCALE, LensModel, hold_centre
 from .frames import Survey
 from .matching import PairMatch, tightened
 
@@ -177,6 +177,14 @@ def _strict_pairs(cfg: MosaicConfig, pairs: Sequence[PairMatch]) -> List[PairMat
     return [p for p in strict if p is not None]
 
 
+def _hold_centre(W: Dict[int, np.ndarray], priors: Sequence[placement.Prior], cam: Camera) -> bool:
+    """intrinsics.hold_centre for the frames placed by `W`, their priors' median sigma in pixels."""
+    scale_heading = [placement.local_scale_heading(v, cam.cx, cam.cy) for v in W.values()]
+    gsd = float(np.median([s for s, _ in scale_heading]))
+    sigma = float(np.median([p.sigma for p in priors])) if priors else 0.0
+    return hold_centre([h for _, h in scale_heading], sigma / gsd, cam.width)
+
+
 def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens: _Lens, gauge: Optional[int],
                     relief: bool, surface: Dict[int, placement.SurfaceProjection],
                     ground: Optional[np.ndarray] = None) -> Dict[int, np.ndarray]:
@@ -192,8 +200,13 @@ def _refine_segment(cfg: MosaicConfig, frames, sub_pairs, priors, initial, lens:
     heights = {k: (frames[k].height, cfg.height_sigma_m) for k in sol.transforms
                if frames[k].height and frames[k].xy is not None} if lens.model and "f" in lens.model.free else None
     planar = sol.transforms
+    model = lens.model
+    if model is not None and _hold_centre(sol.transforms, priors, cam):
+        log.info("principal point held at the image centre: the frames all look about the same way, so an "
+                 "offset of it would only take up the GPS positions' common error")
+        model = model.without(CENTRE)
     sol, calibration = bundle.refine_poses(sub_pairs, priors, sol.transforms, cam, gauge=gauge, terrain_cell=cell,
-                                           heights=heights, lens=lens.model,
+                                           heights=heights, lens=model,
                                            tilts=tilt_priors(cfg, frames, list(sol.transforms)),
                                            ground_points=ground, ground_sigma_m=2.0 * cfg.gcp_sigma_m,
                                            lens_known=cfg.camera_file is not None)
