@@ -192,8 +192,10 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
         cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & ((cells == i) | (cells == j))
         if cov.sum() < 16:
             return win, None
-        diff = np.linalg.norm(cv2.GaussianBlur(sample(i, *win) - sample(j, *win), (ks, ks), 0), axis=2)
-        out = cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+        # only the covered part (and the smoothing's reach) is compared: the rest of the window cannot count
+        win, crop = _shrink(cov, win, ks // 2)
+        cov = cov[crop]
+        out = _disagree(sample(i, *win), sample(j, *win), cov, ks, o)
         for k in (i, j) if heights is not None else ():
             h = heights(k, *win)
             if h is not None:
@@ -206,6 +208,15 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
             if found is not None:
                 raised[win[0]:win[1], win[2]:win[3]] |= found
     return _blob_owners(frames, labels, raised, o, cell_m, sample)
+
+
+def _disagree(a: np.ndarray, b: np.ndarray, cov: np.ndarray, ks: int, o: SeamOptions) -> np.ndarray:
+    """Where two frames' colours (float32, h x w x 3) clearly differ over `cov`: the difference,
+    smoothed over `ks` pixels, above `diff_ratio` times its median there and at least `min_diff`."""
+    d = cv2.GaussianBlur(a - b, (ks, ks), 0)
+    d *= d
+    diff = np.sqrt(d[..., 0] + d[..., 1] + d[..., 2])
+    return cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
 
 
 def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions,
@@ -279,22 +290,24 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
     reach = int(math.ceil(o.lean / (1 - o.lean) * float(np.hypot(cc + c0 - nad[0], rr + r0 - nad[1]).max()))) + 1
     h, w = labels.shape
     v0, v1, u0, u1 = max(0, r0 - reach), min(h, r1 + reach), max(0, c0 - reach), min(w, c1 + reach)
+    # the lean lies between the object's box and that box pushed away from the nadir: only that part is swept
+    far = nad + (np.array([[c0, r0], [c1, r1]], np.float64) - nad) / (1.0 - o.lean)
+    v0, v1 = max(v0, int(min(r0, far[:, 1].min())) - 4), min(v1, int(math.ceil(max(r1, far[:, 1].max()))) + 4)
+    u0, u1 = max(u0, int(min(c0, far[:, 0].min())) - 4), min(u1, int(math.ceil(max(c1, far[:, 0].max()))) + 4)
     big = np.zeros((v1 - v0, u1 - u0), bool)
     big[r0 - v0:r1 - v0, c0 - u0:c1 - u0] = blob
     # the lean: pixels p whose point pulled toward k's nadir, p -> nadir + (p - nadir) / t for
     # 1 <= t <= 1 / (1 - lean), lands on the object (the roofs' relief displacement from k)
     yy, xx = np.mgrid[v0:v1, u0:u1].astype(np.float32)
     lean_zone = np.zeros_like(big)
+    src = big.astype(np.uint8)
     for t in np.linspace(1.0, 1.0 / (1.0 - o.lean), 6)[1:]:
         qx, qy = nad[0] + (xx - nad[0]) / t - u0, nad[1] + (yy - nad[1]) / t - v0
-        lean_zone |= cv2.remap(big.astype(np.uint8), qx.astype(np.float32), qy.astype(np.float32), cv2.INTER_NEAREST,
+        lean_zone |= cv2.remap(src, qx.astype(np.float32), qy.astype(np.float32), cv2.INTER_NEAREST,
                                borderValue=0) > 0
     # the colours are compared only over the object and its lean (plus a frame of 2 pixels)
-    rows, cols = np.nonzero((big | lean_zone).any(axis=1))[0], np.nonzero((big | lean_zone).any(axis=0))[0]
-    a0, a1 = max(0, int(rows[0]) - 2), min(v1 - v0, int(rows[-1]) + 3)
-    b0, b1 = max(0, int(cols[0]) - 2), min(u1 - u0, int(cols[-1]) + 3)
-    big, lean_zone = big[a0:a1, b0:b1], lean_zone[a0:a1, b0:b1]
-    v0, v1, u0, u1 = v0 + a0, v0 + a1, u0 + b0, u0 + b1
+    (v0, v1, u0, u1), crop = _shrink(big | lean_zone, (v0, v1, u0, u1), 2)
+    big, lean_zone = big[crop], lean_zone[crop]
     cov_k = poly_mask(frames[k].outline, v0, v1, u0, u1)
     cells = labels[v0:v1, u0:u1]
     others = [j for j in np.unique(cells[cells >= 0]) if j != k]
@@ -305,8 +318,7 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
         cov = cov_k & poly_mask(frames[j].outline, v0, v1, u0, u1)
         if cov.sum() < 16:
             continue
-        diff = np.linalg.norm(cv2.GaussianBlur(img_k - sample(j, v0, v1, u0, u1), (ks, ks), 0), axis=2)
-        differs |= cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+        differs |= _disagree(img_k, sample(j, v0, v1, u0, u1), cov, ks, o)
     from scipy import ndimage
 
     cand = big | (differs & lean_zone)
@@ -316,6 +328,15 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
                                                       np.ones((ks, ks), np.uint8))) & cov_k
     edge = cv2.erode(cov_k.astype(np.uint8), np.ones((3, 3), np.uint8)) == 0
     return (v0, v1, u0, u1), view, not bool((view & edge).any())
+
+
+def _shrink(mask: np.ndarray, win: Tuple[int, int, int, int], pad: int):
+    """The part of window `win` (r0, r1, c0, c1) holding `mask`'s pixels plus `pad` (inside `win`),
+    and the slices of `mask` over it."""
+    rows, cols = np.nonzero(mask.any(axis=1))[0], np.nonzero(mask.any(axis=0))[0]
+    a0, a1 = max(0, int(rows[0]) - pad), min(mask.shape[0], int(rows[-1]) + 1 + pad)
+    b0, b1 = max(0, int(cols[0]) - pad), min(mask.shape[1], int(cols[-1]) + 1 + pad)
+    return (win[0] + a0, win[0] + a1, win[2] + b0, win[2] + b1), (slice(a0, a1), slice(b0, b1))
 
 
 def _px(metres: float, cell_m: float) -> int:
@@ -383,12 +404,8 @@ def _refine_pair(labels, locked, frames, i, j, win, band, finder, sample: Sample
     free = ((cur == i) | (cur == j)) & cov_i & cov_j & ~locked[r0:r1, c0:c1] & (np.abs(gap) < band)
     if free.sum() < 16:
         return
-    rr, cc = np.nonzero(free.any(axis=1))[0], np.nonzero(free.any(axis=0))[0]
-    a0, a1 = max(0, int(rr[0]) - 2), min(r1 - r0, int(rr[-1]) + 3)
-    b0, b1 = max(0, int(cc[0]) - 2), min(c1 - c0, int(cc[-1]) + 3)
-    crop = (slice(a0, a1), slice(b0, b1))
+    sub, crop = _shrink(free, win, 2)
     cur, free, cov_i, cov_j, gap = cur[crop], free[crop], cov_i[crop], cov_j[crop], gap[crop]
-    sub = (r0 + a0, r0 + a1, c0 + b0, c0 + b1)
     img_i, img_j = sample(i, *sub), sample(j, *sub)
     m_i = (((cur == i) | free) & cov_i).astype(np.uint8) * 255
     m_j = (((cur == j) | free) & cov_j).astype(np.uint8) * 255
