@@ -324,10 +324,18 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
     cand = big | (differs & lean_zone)
     lab, _ = ndimage.label(cand)
     view = np.isin(lab, np.unique(lab[big]))
-    view = ndimage.binary_fill_holes(cv2.morphologyEx(view.astype(np.uint8), cv2.MORPH_CLOSE,
-                                                      np.ones((ks, ks), np.uint8))) & cov_k
+    view = _fill_holes(cv2.morphologyEx(view.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((ks, ks), np.uint8))) & cov_k
     edge = cv2.erode(cov_k.astype(np.uint8), np.ones((3, 3), np.uint8)) == 0
     return (v0, v1, u0, u1), view, not bool((view & edge).any())
+
+
+def _fill_holes(mask: np.ndarray) -> np.ndarray:
+    """The mask with its holes filled (background not 4-connected to the border), as
+    scipy.ndimage.binary_fill_holes, by one flood fill from a frame around it."""
+    pad = np.zeros((mask.shape[0] + 2, mask.shape[1] + 2), np.uint8)
+    pad[1:-1, 1:-1] = mask > 0
+    cv2.floodFill(pad, None, (0, 0), 2, flags=4)
+    return pad[1:-1, 1:-1] != 2
 
 
 def _shrink(mask: np.ndarray, win: Tuple[int, int, int, int], pad: int):
@@ -358,7 +366,7 @@ def _objects(raised: np.ndarray, o: SeamOptions, cell_m: float, margin_px: int):
 
     core_px, ks = _px(o.core_m, cell_m), _kernel(o.smooth_m, cell_m)
     closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((ks, ks), np.uint8))
-    filled = ndimage.binary_fill_holes(closed)
+    filled = _fill_holes(closed)
     dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
     cores, n = ndimage.label(dist > core_px)
     blobs, _ = ndimage.label(filled)
@@ -395,13 +403,19 @@ def _refine_pair(labels, locked, frames, i, j, win, band, finder, sample: Sample
     """Move the i/j seam within its band (inside `win`) onto the cheapest path, around the locked
     raised blobs. The cut runs only over the bounding box of the free pixels (plus a frame of fixed
     ones): the rest of the window cannot change."""
+    cur = labels[win[0]:win[1], win[2]:win[3]]
+    pair = ((cur == i) | (cur == j)) & ~locked[win[0]:win[1], win[2]:win[3]]
+    if pair.sum() < 16:
+        return
+    # the free pixels lie among the pair's: the rest of the window is not looked at
+    win, crop = _shrink(pair, win, 3)
     r0, r1, c0, c1 = win
-    cur = labels[r0:r1, c0:c1]
+    cur, pair = labels[r0:r1, c0:c1], pair[crop]
     cov_i, cov_j = poly_mask(frames[i].outline, *win), poly_mask(frames[j].outline, *win)
-    yy, xx = np.mgrid[r0:r1, c0:c1].astype(np.float32)
+    xx, yy = np.arange(c0, c1, dtype=np.float32)[None, :], np.arange(r0, r1, dtype=np.float32)[:, None]
     gap = np.hypot(xx - frames[i].nadir[0], yy - frames[i].nadir[1]) - np.hypot(xx - frames[j].nadir[0],
                                                                                    yy - frames[j].nadir[1])
-    free = ((cur == i) | (cur == j)) & cov_i & cov_j & ~locked[r0:r1, c0:c1] & (np.abs(gap) < band)
+    free = pair & cov_i & cov_j & (np.abs(gap) < band)
     if free.sum() < 16:
         return
     sub, crop = _shrink(free, win, 2)
