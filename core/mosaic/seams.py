@@ -298,13 +298,13 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
     big[r0 - v0:r1 - v0, c0 - u0:c1 - u0] = blob
     # the lean: pixels p whose point pulled toward k's nadir, p -> nadir + (p - nadir) / t for
     # 1 <= t <= 1 / (1 - lean), lands on the object (the roofs' relief displacement from k)
-    yy, xx = np.mgrid[v0:v1, u0:u1].astype(np.float32)
     lean_zone = np.zeros_like(big)
     src = big.astype(np.uint8)
     for t in np.linspace(1.0, 1.0 / (1.0 - o.lean), 6)[1:]:
-        qx, qy = nad[0] + (xx - nad[0]) / t - u0, nad[1] + (yy - nad[1]) / t - v0
-        lean_zone |= cv2.remap(src, qx.astype(np.float32), qy.astype(np.float32), cv2.INTER_NEAREST,
-                               borderValue=0) > 0
+        pull = np.array([[1 / t, 0, u0 / t + nad[0] * (1 - 1 / t) - u0],
+                         [0, 1 / t, v0 / t + nad[1] * (1 - 1 / t) - v0]])
+        lean_zone |= cv2.warpAffine(src, pull, (u1 - u0, v1 - v0), flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
+                                    borderMode=cv2.BORDER_CONSTANT, borderValue=0) > 0
     # the colours are compared only over the object and its lean (plus a frame of 2 pixels)
     (v0, v1, u0, u1), crop = _shrink(big | lean_zone, (v0, v1, u0, u1), 2)
     big, lean_zone = big[crop], lean_zone[crop]
