@@ -15,7 +15,7 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
-from uavmosaic.core.mosaic.seams import SeamFrame, _holds_lean, neighbour_pairs, pair_windows
+from uavmosaic.core.mosaic.seams import SeamFrame, _fill_holes, _holds_lean, neighbour_pairs, pair_windows
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -209,6 +209,24 @@ def test_dsm_has_nodata_outside_coverage(runs):
         assert np.nanmax(np.abs(z)) < 20.0  # metres about the reference plane, not garbage
         c, rr = ~dsm.transform * (mos.bounds.left + 1.0, mos.bounds.top - 1.0)
         assert np.isnan(z[int(rr), int(c)])  # mosaic corner: outside every frame
+
+
+def test_fill_holes_fills_what_the_border_does_not_reach():
+    """The flood fill fills exactly scipy's holes (background not 4-connected to the border), on
+    random masks of every density and on a ring whose hole touches the border through one pixel."""
+    from scipy import ndimage
+
+    rng = np.random.default_rng(7)
+    for _ in range(100):
+        mask = rng.random((rng.integers(1, 30), rng.integers(1, 30))) < rng.random()
+        assert np.array_equal(_fill_holes(mask.astype(np.uint8)), ndimage.binary_fill_holes(mask))
+    ring = np.zeros((9, 9), np.uint8)
+    ring[2:7, 2:7] = 1
+    ring[3:6, 3:6] = 0
+    assert _fill_holes(ring)[4, 4]
+    ring[4, 2] = 0  # the hole opens onto the outside
+    ring[4, 1] = 0
+    assert not _fill_holes(ring)[4, 4]
 
 
 def test_pair_windows_are_each_pairs_border_box():
