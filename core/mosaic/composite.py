@@ -297,7 +297,7 @@ class _SeamLooks:
         sg, camera = self.sg, self.camera
         r0, r1, c0, c1 = sg.frames[k].box((sg.low.rows, sg.low.cols))
         fr = replace(self.frames[k], to_mosaic=sg.to_low @ self.frames[k].to_mosaic)
-        mu, mv = _source_maps(camera, fr, sg.low, r0, r1, c0, c1, step=4)
+        mu, mv = _source_maps(camera, fr, sg.low, r0, r1, c0, c1, step=8)
         img = self.decoded.get(fr.path)
         sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
         px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,

@@ -189,12 +189,14 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
     def evidence(item):
         (i, j), win = item
         cells = labels[win[0]:win[1], win[2]:win[3]]
-        cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & ((cells == i) | (cells == j))
+        pair = (cells == i) | (cells == j)
+        if pair.sum() < 16:
+            return win, None
+        # only the pair's cells (and the smoothing's reach) are compared: the rest of the window cannot count
+        win, crop = _shrink(pair, win, ks // 2 + 1)
+        cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & pair[crop]
         if cov.sum() < 16:
             return win, None
-        # only the covered part (and the smoothing's reach) is compared: the rest of the window cannot count
-        win, crop = _shrink(cov, win, ks // 2)
-        cov = cov[crop]
         out = _disagree(sample(i, *win), sample(j, *win), cov, ks, o)
         for k in (i, j) if heights is not None else ():
             h = heights(k, *win)
