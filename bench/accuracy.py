@@ -1,6 +1,7 @@
 """Accuracy of the written orthomosaic under a user's conditions (issue 13), measured on its pixels.
 
     python bench/accuracy.py [--work DIR] [--altitude 1000] [--neighbours 3 7 15]
+    python bench/accuracy.py --strips 31 32 33   # single strips: principal point held vs solved vs camera file
 
 A flight of 40 photos in two lines (1600x1200, GSD 0.81 m at 1000 m), an unknown barrel lens
 (k1 -0.12, k2 0.05), EXIF focal length 5 % long, 0.5 deg of hidden tilt, XMP attitude with 1 deg
@@ -71,6 +72,34 @@ def run(out: Path, label: str, **kw) -> dict:
             "calibration": (report.calibration or {}).get("reason") or ("solved" if report.calibration else "-")}
 
 
+def strips(work: Path, seeds) -> None:
+    """Single strips at 80 m (640x480, 12 photos, the simulator's default lens and GPS), no camera file:
+    the principal point held at the centre (the default on one strip), solved as on a block, and the
+    true camera file."""
+    from uavmosaic.core import simulation as sim
+    from uavmosaic.core.camera.model import Camera
+    from uavmosaic.core.mosaic import solve
+    from uavmosaic.core.mosaic.report import MosaicReport
+
+    held = solve.hold_centre
+    print(f"{'seed':>4} {'held rel GSD / abs m':>21} {'solved':>14} {'camera file':>14}  solved cx, cy (truth)")
+    for seed in seeds:
+        out = work / f"strip_{seed}"
+        if not (out / "truth" / "poses.json").exists():
+            sim.run_simulation(sim.SimulationConfig(lines=1, frames_per_line=12, seed=seed, width=640, height=480,
+                                                    water=False), out)
+        rows = []
+        for label, hold, kw in (("held", held, {}), ("solved", lambda *a: False, {}),
+                                ("camera", held, {"camera_file": str(out / "truth" / "camera.json")})):
+            solve.hold_centre = hold
+            rows.append(run(out, label, **kw))
+        solve.hold_centre = held
+        cam, true = MosaicReport.load(str(out / "bench_solved.json")).camera, Camera.load(out / "truth" / "camera.json")
+        cells = [f"{r['acc'].relative_rmse_gsd:.2f} / {r['acc'].absolute_rmse_m:.2f}" for r in rows]
+        print(f"{seed:>4} {cells[0]:>21} {cells[1]:>14} {cells[2]:>14}  {cam.cx:.0f}, {cam.cy:.0f} "
+              f"({true.cx:.0f}, {true.cy:.0f})", flush=True)
+
+
 def show(rows, mean_gps: float) -> None:
     print(f"{'run':<22} {'s':>5} {'pairs':>5} {'rel GSD':>7} {'abs m':>6} {'f err':>7} {'k1 err':>7} "
           f"{'report rel':>10}  calibration")
@@ -86,10 +115,14 @@ def main() -> None:
     ap.add_argument("--work", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-accuracy"))
     ap.add_argument("--altitude", type=float, default=1000.0)
     ap.add_argument("--neighbours", type=int, nargs="*", default=[3, 7, 15])
+    ap.add_argument("--strips", type=int, nargs="*", metavar="SEED", help="only the single-strip table, these seeds")
     args = ap.parse_args()
     _import_package()
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
+    if args.strips:
+        strips(work, args.strips)
+        return
     truth, out = flight(work, args.altitude)
     err = np.array([np.subtract(f.gps_centre[:2], f.centre[:2]) for f in truth.frames])
     mean_gps = float(np.hypot(*err.mean(0)))
