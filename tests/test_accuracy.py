@@ -145,6 +145,29 @@ def test_single_strip_without_camera_file_holds_the_principal_point(tmp_path):
     assert res.placed == STRIP["frames_per_line"] and acc.relative_rmse_gsd <= 1.8, acc
 
 
+# two lines at 80 m whose photos carry no XMP (no relative altitude, no gimbal attitude), as most drones but DJI's
+NO_XMP = dict(width=640, height=480, lines=3, frames_per_line=8, seed=41, water=False)
+
+
+def test_photos_without_recorded_height_still_match_across_lines(tmp_path):
+    """Without a recorded height the footprint, and so the other lines' frames to match, comes from the
+    sequence pairs' image shift against their GPS shift. Before, only the sequence window was matched
+    (40 pairs across lines, at the turns; now 68) and the written mosaic was 1.37 GSD off (now 0.91, PyPI)."""
+    from test_orientation import drop_xmp
+    from uavmosaic.core.simulation import Truth
+
+    flight = sim.run_simulation(sim.SimulationConfig(**NO_XMP), tmp_path / "flight")
+    for p in Path(flight.images_dir).glob("*.jpg"):
+        drop_xmp(p)
+    res = build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(tmp_path / "m.tif"), workers=2))
+    line = {f.name: f.line for f in Truth.load(Path(flight.images_dir).parent).frames}
+    across = [p for p in MosaicReport.load(res.report).pairs if line[p["files"][0]] != line[p["files"][1]]]
+    acc = raster_accuracy(res.output, flight.orthophoto)
+    print(f"no XMP: {len(across)} pairs across lines;", acc.line())
+    assert res.placed == NO_XMP["lines"] * NO_XMP["frames_per_line"] and len(across) >= 7 * NO_XMP["frames_per_line"]
+    assert acc.relative_rmse_gsd <= 1.15, acc
+
+
 def test_overlapping_windows_measure_the_true_shift_on_both_stacks():
     """OpenCV 4.6's phaseCorrelate writes into a non-contiguous input: with overlapping windows
     (step < window, as compare_with_reference and the coarse pass use) the field read ~0 there."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import shutil
 import struct
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Optional
 
 import cv2
 import numpy as np
@@ -24,25 +24,41 @@ FLIGHT = dict(seed=11, width=320, height=240, lines=1, frames_per_line=6, buildi
 ROTATED = 6  # "the 0th row is the visual right-hand side": a viewer turns it 90 degrees clockwise
 
 
-def rewrite_exif(path: Path, edit: Callable[[Image.Exif], None]) -> None:
-    """Apply `edit` to the photo's EXIF in place, its JPEG stream untouched (byte for byte): only the
-    EXIF segment is rewritten, its GPS and camera tags kept."""
+def _rewrite_segments(path: Path, change: Callable[[bytes], Optional[bytes]]) -> None:
+    """Pass each JPEG segment before the image data through `change` (None drops it); the entropy-coded
+    stream is kept byte for byte."""
     data = path.read_bytes()
+    pos, parts = 2, [data[:2]]
+    while data[pos] == 0xFF and data[pos + 1] != 0xDA:  # segments up to the start of scan
+        n = struct.unpack(">H", data[pos + 2:pos + 4])[0]
+        segment = change(data[pos:pos + 2 + n])
+        if segment is not None:
+            parts.append(segment)
+        pos += 2 + n
+    path.write_bytes(b"".join(parts) + data[pos:])
+
+
+def rewrite_exif(path: Path, edit: Callable[[Image.Exif], None]) -> None:
+    """Apply `edit` to the photo's EXIF in place, its pixels and XMP untouched, its GPS and camera tags kept."""
     with Image.open(path) as img:
         exif = img.getexif()
         for sub_ifd in (0x8825, 0x8769):  # GPS and Exif IFDs: loaded, so they are written back
             exif.get_ifd(sub_ifd)
     edit(exif)
     payload = exif.tobytes()
-    pos, parts = 2, [data[:2]]
-    while data[pos] == 0xFF and data[pos + 1] != 0xDA:  # segments up to the start of scan
-        n = struct.unpack(">H", data[pos + 2:pos + 4])[0]
-        segment = data[pos:pos + 2 + n]
-        if data[pos + 1] == 0xE1 and segment[4:10] == b"Exif\x00\x00":
-            segment = data[pos:pos + 2] + struct.pack(">H", len(payload) + 2) + payload
-        parts.append(segment)
-        pos += 2 + n
-    path.write_bytes(b"".join(parts) + data[pos:])
+
+    def change(segment: bytes) -> bytes:
+        if segment[1] == 0xE1 and segment[4:10] == b"Exif\x00\x00":
+            return segment[:2] + struct.pack(">H", len(payload) + 2) + payload
+        return segment
+    _rewrite_segments(path, change)
+
+
+def drop_xmp(path: Path) -> None:
+    """Remove the photo's XMP packet (DJI's relative altitude and gimbal attitude), as most other
+    drones' photos lack it; EXIF and pixels untouched."""
+    _rewrite_segments(path, lambda seg: None if seg[1] == 0xE1 and seg[4:33] == b"http://ns.adobe.com/xap/1.0/\x00"
+                      else seg)
 
 
 def tag_orientation(path: Path, orientation: int) -> None:

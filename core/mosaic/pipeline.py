@@ -14,6 +14,7 @@ import numpy as np
 
 from . import layers
 from . import placement
+from . import transforms
 from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
 from ..errors import InputError, RegistrationError
@@ -160,11 +161,13 @@ def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: M
     return feats, usable, reasons
 
 
-def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], cam: Camera) -> List[Tuple[int, int]]:
+def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], cam: Camera,
+                   height: Optional[float] = None) -> List[Tuple[int, int]]:
     """Candidate pairs: the sequence window, plus (with GPS) frames whose centres are close
-    enough to overlap whatever the heading, and always the two nearest in sequence."""
+    enough to overlap whatever the heading, and always the two nearest in sequence. The footprint
+    comes from the recorded heights, else from `height` (m), else only the sequence window is matched."""
     n = len(frames)
-    heights = [f.height for f in frames if f.height]
+    heights = [f.height for f in frames if f.height] or ([height] if height else [])
     if not (any(f.xy is not None for f in frames) and heights):
         return candidate_pairs(n, usable, cfg.neighbours, None, None)
     xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
@@ -184,6 +187,38 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     worker, never through here)."""
     mapper = mapper or ThreadMapper(cfg.workers)
     pairs_idx = pairs_to_match(cfg, frames, usable, cam)
+    if any(f.height for f in frames) or not any(f.xy is not None for f in frames):
+        return verify_pairs(cfg, frames, feats, cam, pairs_idx, mon, mapper)
+    # GPS but no recorded height (no XMP relative altitude: most drones but DJI's): the footprint, and so
+    # the other lines' frames to match, comes from the sequence pairs' image shift against their GPS shift
+    first = verify_pairs(cfg, frames, feats, cam, pairs_idx, mon.sub(0.0, 0.5), mapper)
+    h = height_from_pairs(first, frames, cam)
+    if not h:
+        return first
+    wanted = set(pairs_to_match(cfg, frames, usable, cam, h))
+    more = sorted(wanted - set(pairs_idx))
+    log.info("no recorded flying height: %.1f m from the GPS and image shifts of %d sequence pairs; %d pairs "
+             "across lines added", h, len(first), len(more))
+    return [p for p in first if (p.i, p.j) in wanted] + verify_pairs(cfg, frames, feats, cam, more, mon.sub(0.5, 1.0), mapper)
+
+
+def height_from_pairs(pairs: Sequence[PairMatch], frames: List[Frame], cam: Camera) -> Optional[float]:
+    """Flying height (m): the median over verified pairs of their GPS shift over their image shift
+    (metres per pixel) times the focal length, from pairs whose frames moved a tenth of the frame
+    or more (GPS noise is then a small part of the shift); None without such a pair."""
+    ratios = []
+    centre = np.array([[cam.cx, cam.cy]])
+    for p in pairs:
+        a, b = frames[p.i].xy, frames[p.j].xy
+        shift = float(np.hypot(*(transforms.apply(p.transform, centre)[0] - centre[0])))
+        if a is not None and b is not None and shift >= 0.1 * max(cam.width, cam.height):
+            ratios.append(float(np.hypot(*(a - b))) / shift)
+    return float(np.median(ratios)) * cam.fx if ratios else None
+
+
+def verify_pairs(cfg: MosaicConfig, frames: List[Frame], feats, cam: Camera, pairs_idx: Sequence[Tuple[int, int]],
+                 mon: Monitor, mapper) -> List[PairMatch]:
+    """The verified pairs among `pairs_idx` (one mapper task per frame i and its candidates)."""
     mcfg = cfg.match_config()
     # a pair of tilted frames is related by a homography, not a similarity: verify it so, or the
     # perspective at its edges (~15 px at 15 deg) leaves only a narrow band of inliers
