@@ -237,3 +237,25 @@ def test_windowed_refinement_and_spilled_features_keep_the_placement(flight, tmp
     assert any(not len(p.src) for p in state.pairs)  # point pairs of old pairs dropped
     live.remove_reduced(lcfg.preview_path)
     assert not (live.tiles_folder(lcfg.preview_path) / "features").exists()
+
+
+def test_photos_without_recorded_height_match_the_other_line(flight, tmp_path: Path):
+    """Photos without XMP (no relative altitude): the other line's frames are matched too, within the
+    overlap reach of the flying height the verified pairs so far give (before, only the last
+    `neighbours` frames to arrive)."""
+    from test_orientation import drop_xmp
+
+    from uavmosaic.core.mosaic import live
+
+    folder = tmp_path / "photos"
+    shutil.copytree(flight.images_dir, folder)
+    for p in folder.glob("*.jpg"):
+        drop_xmp(p)
+    cfg = MosaicConfig(images=str(folder), output=str(tmp_path / "m.tif"), camera_file=flight.camera_json, workers=1)
+    lcfg = LiveConfig(cfg, refine_every=4)
+    state = live.LiveState()
+    for p in sorted(folder.glob("*.jpg")):
+        live.add_photo(lcfg, state, p)
+    assert all(f.height is None for f in state.frames)
+    assert any(abs(p.i - p.j) > cfg.neighbours for p in state.pairs)
+    live.remove_reduced(lcfg.preview_path)

@@ -34,7 +34,7 @@ from .composite import frame_outline
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, frame_reason, off_nadir_deg, read_frame_meta
-from .matching import PairMatch, build_index, match_pair
+from .matching import PairMatch, build_index, height_from_pairs, match_pair
 from .pipeline import TILTED_DEG, MosaicResult, build_orthomosaic
 from .preview import Preview, reduce_photo, reduced_path, remove_reduced, tiles_folder
 from .solve import anchor, place_frames
@@ -44,6 +44,7 @@ log = logging.getLogger(__name__)
 WAITING = "waiting for an overlapping neighbour"
 SEED_FRAMES = 3  # frames chained before the first anchoring to GPS (two close centres give a poor heading)
 FULL_UPDATE_S = 2.0  # with photos waiting, stale tiles and the footprints layer wait at most this long
+RECENT_PAIRS = 64  # verified pairs a frame without a recorded height takes the flying height from
 
 
 @dataclass(frozen=True)
@@ -177,9 +178,12 @@ def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
     usable = [i for i in range(k) if state.feats[i] is not None]
     recent = usable[-cfg.neighbours:]
     f, cam = state.frames[k], state.camera
-    if f.xy is None or not f.height:
+    # without a recorded height, the one the latest verified pairs give (matching.height_from_pairs)
+    height = f.height or (height_from_pairs(state.pairs[-RECENT_PAIRS:], [g.xy for g in state.frames], cam)
+                          if f.xy is not None else None)
+    if f.xy is None or not height:
         return recent
-    reach = 0.75 * f.height / cam.fx * 0.5 * (cam.width + cam.height)
+    reach = 0.75 * height / cam.fx * 0.5 * (cam.width + cam.height)
 
     def dist(i: int) -> float:
         return float(np.hypot(*(state.frames[i].xy - f.xy))) if state.frames[i].xy is not None else np.inf

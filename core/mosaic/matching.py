@@ -83,6 +83,21 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     return sorted(pairs)
 
 
+def height_from_pairs(pairs: Sequence[PairMatch], xy: Sequence[Optional[np.ndarray]], cam) -> Optional[float]:
+    """Flying height (m) where none is recorded: the median over verified pairs of their GPS shift
+    (`xy` by frame, None without GPS) over their image shift (metres per pixel) times the focal
+    length, from pairs whose frames moved a tenth of the frame or more (GPS noise is then a small
+    part of the shift); None without such a pair."""
+    ratios = []
+    centre = np.array([[cam.cx, cam.cy]])
+    for p in pairs:
+        a, b = xy[p.i], xy[p.j]
+        shift = float(np.hypot(*(transforms.apply(p.transform, centre)[0] - centre[0])))
+        if a is not None and b is not None and shift >= 0.1 * max(cam.width, cam.height):
+            ratios.append(float(np.hypot(*(a - b))) / shift)
+    return float(np.median(ratios)) * cam.fx if ratios else None
+
+
 def prior_to_ground(xy: Optional[np.ndarray], height: Optional[float], yaw_deg: Optional[float],
                     fx: float, cx: float, cy: float) -> Optional[np.ndarray]:
     """Undistorted pixels -> ground metres at nadir from the recorded GPS, height and yaw (the image

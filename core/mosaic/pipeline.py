@@ -23,7 +23,8 @@ from .cluster import ThreadMapper, open_mapper, parse_scheduler
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
-from .matching import NO_POINTS, PairMatch, build_index, candidate_pairs, match_pair, overlap_query, prior_to_ground
+from .matching import (NO_POINTS, PairMatch, build_index, candidate_pairs, height_from_pairs, match_pair,
+                       overlap_query, prior_to_ground)
 from .report import run_report
 from .tiles import composite_tiled
 from .solve import FrameGcp, Solution, gcp_observations, gcp_residuals, place_frames
@@ -192,7 +193,7 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     # GPS but no recorded height (no XMP relative altitude: most drones but DJI's): the footprint, and so
     # the other lines' frames to match, comes from the sequence pairs' image shift against their GPS shift
     first = verify_pairs(cfg, frames, feats, cam, pairs_idx, mon.sub(0.0, 0.5), mapper)
-    h = height_from_pairs(first, frames, cam)
+    h = height_from_pairs(first, [f.xy for f in frames], cam)
     if not h:
         return first
     wanted = set(pairs_to_match(cfg, frames, usable, cam, h))
@@ -200,20 +201,6 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     log.info("no recorded flying height: %.1f m from the GPS and image shifts of %d sequence pairs; %d pairs "
              "across lines added", h, len(first), len(more))
     return [p for p in first if (p.i, p.j) in wanted] + verify_pairs(cfg, frames, feats, cam, more, mon.sub(0.5, 1.0), mapper)
-
-
-def height_from_pairs(pairs: Sequence[PairMatch], frames: List[Frame], cam: Camera) -> Optional[float]:
-    """Flying height (m): the median over verified pairs of their GPS shift over their image shift
-    (metres per pixel) times the focal length, from pairs whose frames moved a tenth of the frame
-    or more (GPS noise is then a small part of the shift); None without such a pair."""
-    ratios = []
-    centre = np.array([[cam.cx, cam.cy]])
-    for p in pairs:
-        a, b = frames[p.i].xy, frames[p.j].xy
-        shift = float(np.hypot(*(transforms.apply(p.transform, centre)[0] - centre[0])))
-        if a is not None and b is not None and shift >= 0.1 * max(cam.width, cam.height):
-            ratios.append(float(np.hypot(*(a - b))) / shift)
-    return float(np.median(ratios)) * cam.fx if ratios else None
 
 
 def verify_pairs(cfg: MosaicConfig, frames: List[Frame], feats, cam: Camera, pairs_idx: Sequence[Tuple[int, int]],
