@@ -82,8 +82,9 @@ class BuildOrthomosaic(UavAlgorithm):
         "SELF_CALIBRATION": "Without a camera file, solve the lens in the pose bundle adjustment: focal length, "
         "principal point and radial distortion k1, k2 (and k3, p1, p2 when they cut the residuals by 5 %), "
         "starting from the EXIF camera, held within about 10 % of its focal length; the recorded heights "
-        "(XMP RelativeAltitude or HEIGHT) fix the scale. Falls back to the EXIF camera, with the reason in the "
-        "log and the report, when the solve does not lower the residuals or is poorly determined. Needs "
+        "(XMP RelativeAltitude or HEIGHT) fix the scale. On a single strip the principal point stays at the "
+        "image centre: there its offset cannot be told from a GPS bias. Falls back to the EXIF camera, with the "
+        "reason in the log and the report, when the solve does not lower the residuals or is poorly determined. Needs "
         "ESTIMATE_TILT (so GLOBAL_REFINEMENT and the similarity model too).",
         "CAMERA_OUT": "Optional camera file (UAV Mosaic JSON) of the self-calibrated camera, for later runs "
         "or the undistortion; written only when self-calibration succeeded.",
