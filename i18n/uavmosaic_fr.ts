@@ -331,8 +331,8 @@
             <translation>Hauteur de vol au-dessus du sol en mètres, remplaçant le RelativeAltitude XMP.</translation>
         </message>
         <message>
-            <source>Folder of photos (JPEG/TIFF/PNG) in flight order, with EXIF GPS and DJI XMP where available.</source>
-            <translation>Dossier de photos (JPEG/TIFF/PNG) dans l'ordre du vol, avec GPS EXIF et XMP DJI si disponibles.</translation>
+            <source>Folder of photos (JPEG/TIFF/PNG), with EXIF GPS and DJI XMP where available. The flight sequence is the order of their EXIF time (file names break ties and serve without it).</source>
+            <translation>Dossier de photos (JPEG/TIFF/PNG), avec GPS EXIF et XMP DJI si disponibles. La séquence du vol suit l'heure EXIF des photos (les noms de fichier départagent les ex aequo et servent en son absence).</translation>
         </message>
         <message>
             <source>Frames whose optical axis (XMP gimbal pitch and roll) is tilted more than this from nadir are skipped as oblique. Tilted frames below it (kites, poles, banking wings) are modelled: the XMP attitude starts each pose and centres its tilt prior.</source>
@@ -2813,8 +2813,8 @@
             <translation>Type de points caractéristiques de l'odométrie d'image à image.</translation>
         </message>
         <message>
-            <source>Folder of photos in flight order (file-name order).</source>
-            <translation>Dossier de photos dans l'ordre du vol (ordre des noms de fichier).</translation>
+            <source>Folder of photos of one flight, tracked in the order of their EXIF time (file-name order without it).</source>
+            <translation>Dossier de photos d'un vol, suivies dans l'ordre de leur heure EXIF (ordre des noms de fichier en son absence).</translation>
         </message>
         <message>
             <source>Frames</source>

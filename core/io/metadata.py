@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from typing import Dict, Optional
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 from PIL import ExifTags, Image, TiffImagePlugin
@@ -154,6 +154,9 @@ def read_photo_meta(path: str | Path) -> PhotoMeta:
         time = _dt.datetime.strptime(str(stamp).strip("\x00 "), "%Y:%m:%d %H:%M:%S") if stamp else None
     except ValueError:
         time = None
+    subsec = str(sub.get(TAG["SubsecTimeOriginal"], "")).strip("\x00 ")
+    if time is not None and subsec.isdigit():
+        time += _dt.timedelta(seconds=float("0." + subsec))
     f35 = sub.get(TAG["FocalLengthIn35mmFilm"])
     return PhotoMeta(
         path=str(path), width=width, height=height, lat=lat, lon=lon, gps_alt=alt,
@@ -177,7 +180,7 @@ def read_photo_meta(path: str | Path) -> PhotoMeta:
 
 
 def list_photos(folder: str | Path) -> list[Path]:
-    """Image files of a folder in name order (the flight sequence); hidden files (macOS '._' resource
+    """Image files of a folder in name order (`capture_order` gives the flight sequence); hidden files (macOS '._' resource
     forks, our own '.partial' outputs) are not photos."""
     folder = Path(folder)
     if not folder.is_dir():
@@ -187,6 +190,18 @@ def list_photos(folder: str | Path) -> list[Path]:
     if not photos:
         raise InputError(f"no photos (JPEG/TIFF/PNG) in {folder}")
     return photos
+
+
+def capture_order(metas: Sequence[Optional[PhotoMeta]]) -> List[int]:
+    """Indices of photos (given in name order) in the order they were taken: by EXIF time when every
+    readable photo carries one and the times tell them apart, name order breaking ties (DJI stamps
+    whole seconds). Renamed photos, or two card folders merged (DJI_0999 then DJI_0001), are then
+    still a sequence. Unreadable photos (None, skipped anyway) go last, in name order."""
+    readable = [k for k, m in enumerate(metas) if m is not None]
+    times = {k: metas[k].time for k in readable}
+    if None in times.values() or len(set(times.values())) < 2:
+        return list(range(len(metas)))
+    return sorted(readable, key=lambda k: (times[k], k)) + [k for k, m in enumerate(metas) if m is None]
 
 
 # writing ----------------------------------------------------------------------------------

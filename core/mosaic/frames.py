@@ -12,7 +12,7 @@ from pyproj import CRS
 
 from ..errors import FileFormatError, InputError
 from ..geo import from_lonlat, utm_crs
-from ..io.metadata import PhotoMeta, list_photos, read_photo_meta
+from ..io.metadata import PhotoMeta, capture_order, list_photos, read_photo_meta
 
 log = logging.getLogger(__name__)
 
@@ -128,6 +128,10 @@ def load_survey(folder: str | Path, max_tilt_deg: float = MAX_TILT, height: Opti
     when fewer than two usable photos remain."""
     photos = [Path(p) for p in paths] if paths else list_photos(folder)
     read = [read_frame_meta(p) for p in photos]
+    order = capture_order([m if m.width else None for m, _ in read])
+    if order != sorted(order):
+        log.info("photos taken in another order than their names: the sequence follows their EXIF time")
+        photos, read = [photos[k] for k in order], [read[k] for k in order]
     readable = [m for m, problem in read if not problem]
     sizes = {(m.width, m.height) for m in readable}
     main_size = max(sizes, key=lambda s: sum((m.width, m.height) == s for m in readable)) if sizes else (0, 0)

@@ -31,7 +31,7 @@ from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
 from ..errors import FileFormatError, InputError
 from ..geo import from_lonlat, utm_crs
-from ..io.metadata import PhotoMeta, list_photos, read_photo_meta
+from ..io.metadata import PhotoMeta, capture_order, list_photos, read_photo_meta
 from ..io.pixels import imread
 from ..io.raster import DemSampler
 from ..progress import Monitor, as_monitor
@@ -116,7 +116,7 @@ class TrackConfig:
 
 # inputs --------------------------------------------------------------------------------------
 def flight_photos(folder: str) -> Tuple[List[Path], List[PhotoMeta]]:
-    """The flight's photos in name order and their metadata; every other file is skipped and logged with why.
+    """The flight's photos in the order taken and their metadata; every other file is skipped and logged with why.
 
     As in the mosaic's survey, images of another size than most photos (a GeoTIFF or a preview
     left in the folder) and files that are not readable images are not frames.
@@ -131,6 +131,10 @@ def flight_photos(folder: str) -> Tuple[List[Path], List[PhotoMeta]]:
             read.append((p, read_photo_meta(p)))
         except FileFormatError as exc:
             log.warning("%s skipped: %s", p.name, exc)
+    order = capture_order([m for _, m in read])
+    if order != sorted(order):
+        log.info("photos taken in another order than their names: the track follows their EXIF time")
+        read = [read[k] for k in order]
     sizes = Counter((m.width, m.height) for _, m in read)
     main = max(sizes, key=sizes.get) if sizes else None
     kept = []

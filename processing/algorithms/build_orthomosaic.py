@@ -77,7 +77,7 @@ class BuildOrthomosaic(UavAlgorithm):
         "lens when no camera file is given, "
         "seams, gain compensation and feathering. Frames that cannot be used are skipped with the "
         "reason in the log, the footprints layer and the report.",
-        "INPUT": "Folder of photos (JPEG/TIFF/PNG) in flight order, with EXIF GPS and DJI XMP where available.",
+        "INPUT": "Folder of photos (JPEG/TIFF/PNG), with EXIF GPS and DJI XMP where available. The flight sequence is the order of their EXIF time (file names break ties and serve without it).",
         "CAMERA": "Camera file (UAV Mosaic camera JSON, from the calibration algorithms). Empty: from EXIF.",
         "SELF_CALIBRATION": "Without a camera file, solve the lens in the pose bundle adjustment: focal length, "
         "principal point and radial distortion k1, k2 (and k3, p1, p2 when they cut the residuals by 5 %), "

@@ -66,7 +66,7 @@ class TrackFlight(UavAlgorithm):
         "k-d tree, plus a full SIFT registration every few frames), and a constant-velocity Kalman filter. "
         "Writes the per-frame positions and the track lines (GeoPackage), with the error to the EXIF GPS or a "
         "ground-truth file when available.",
-        "INPUT": "Folder of photos in flight order (file-name order).",
+        "INPUT": "Folder of photos of one flight, tracked in the order of their EXIF time (file-name order without it).",
         "OUTPUT": "GeoPackage receiving the 'frames' point layer and the 'track' line layer.",
         "CAMERA": "Camera model JSON (from calibration or the simulator); else the field of view or the EXIF "
         "focal length is used.",
