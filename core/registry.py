@@ -70,7 +70,8 @@ class Registry(Generic[T]):
 class FeatureKind:
     """An OpenCV detector/descriptor: a factory taking (max keypoints, options), the descriptor norm
     name, whether descriptors are binary, a typical match-distance threshold for that norm, and the
-    detector's own bias of keypoint positions (px, both axes; see `points`)."""
+    detector's own bias of keypoint positions (px, both axes; see `points`). `threshold` names the
+    option (in `options`) that sets how strong a corner must be, lowered for low-texture photos."""
 
     factory: str
     norm: str
@@ -79,6 +80,7 @@ class FeatureKind:
     options: Tuple[Tuple[str, object], ...] = ()
     count_option: Optional[str] = "nfeatures"
     position_bias: float = 0.0
+    threshold: Optional[str] = None
 
     def create(self, max_keypoints: int, **options):
         """The OpenCV detector, with `max_keypoints` (where the detector takes it) and overrides."""
@@ -89,6 +91,14 @@ class FeatureKind:
             kwargs[self.count_option] = int(max_keypoints)
         kwargs.update(options)
         return getattr(cv2, self.factory)(**kwargs)
+
+    def lowered(self, times: int) -> dict:
+        """The detector options with the strength threshold halved `times` times (empty without one)."""
+        if not self.threshold or not times:
+            return {}
+        start = dict(self.options)[self.threshold]
+        value = start * 0.5 ** times
+        return {self.threshold: max(1, int(value)) if isinstance(start, int) else value}
 
     def points(self, keypoints) -> np.ndarray:
         """Keypoint positions (N, 2) in pixel-centre coordinates, float64, the detector's bias removed.
@@ -122,12 +132,14 @@ def _has_cv(factory: str) -> Callable[[], str]:
 
 
 FEATURES: Registry[FeatureKind] = Registry("feature method", "sift")
-FEATURES.add("sift", FeatureKind("SIFT_create", "NORM_L2", False, 300.0, position_bias=0.25), _has_cv("SIFT_create"),
+FEATURES.add("sift", FeatureKind("SIFT_create", "NORM_L2", False, 300.0, (("contrastThreshold", 0.04),),
+                                 position_bias=0.25, threshold="contrastThreshold"), _has_cv("SIFT_create"),
              "SIFT (papers 000, 004): scale and rotation invariant, the most accurate")
-FEATURES.add("orb", FeatureKind("ORB_create", "NORM_HAMMING", True, 64.0, (("fastThreshold", 10),)),
+FEATURES.add("orb", FeatureKind("ORB_create", "NORM_HAMMING", True, 64.0, (("fastThreshold", 10),),
+                                threshold="fastThreshold"),
              _has_cv("ORB_create"), "ORB (paper 003): binary, fastest")
 FEATURES.add("akaze", FeatureKind("AKAZE_create", "NORM_HAMMING", True, 120.0, (("threshold", 0.0005),),
-                                  count_option=None),
+                                  count_option=None, threshold="threshold"),
              _has_cv("AKAZE_create"), "AKAZE: binary, nonlinear scale space (missing in OpenCV 5 wheels)")
 
 

@@ -148,3 +148,23 @@ def test_match_frames_keeps_the_disparity_samples_only_for_the_disparity_map(tmp
     for p, q in zip(plain, full):
         assert (p.i, p.j, p.inliers, p.confidence) == (q.i, q.j, q.inliers, q.confidence)
         assert np.array_equal(p.transform, q.transform) and np.array_equal(p.src, q.src)
+
+
+def test_matches_piled_on_one_keypoint_do_not_verify_a_pair():
+    """Repeated texture (water, grass) can send many keypoints of one frame to the same keypoint of
+    the other; a similarity of scale 0 fits them all exactly, and a pair verified so collapsed every
+    frame chained through it onto one point (the refinement then failed, 'Factor is exactly singular')."""
+    rng = np.random.default_rng(4)
+    thumb = np.zeros((8, 8, 3), np.uint8)
+    desc_i = rng.integers(0, 256, (200, 128)).astype(np.uint8)
+    pts_i = rng.uniform(0, 640, (200, 2))
+    fi = features.Features(pts_i, desc_i, thumb, 1.0, 1.0)
+    piled = np.clip(desc_i[0].astype(int) + rng.integers(-2, 3, (40, 128)), 0, 255).astype(np.uint8)
+    fj = features.Features(rng.uniform(0, 640, (40, 2)), piled, thumb, 1.0, 1.0)
+    cfg = MatchConfig(method="sift")
+    assert match_pair(0, 1, fi, fj, cfg) is None
+    # the same keypoints matched one to one are verified (the check does not reject real pairs)
+    shift = transforms.similarity_lsq(np.array([[0, 0], [1, 0]]), np.array([[5, 3], [6, 3]]))
+    fj = features.Features(transforms.apply(np.linalg.inv(shift), pts_i[:40]), desc_i[:40], thumb, 1.0, 1.0)
+    pair = match_pair(0, 1, fi, fj, cfg)
+    assert pair is not None and np.allclose(pair.transform, shift, atol=1e-6)

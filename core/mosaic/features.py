@@ -103,6 +103,24 @@ def read_gray(path: str, camera: Camera, megapixels: float) -> Tuple[np.ndarray,
     return img, reduce, s
 
 
+LOWERINGS = 2
+SPARSE_PX = 600  # working pixels per keypoint below which a photo is detected again (1,000 in 0.6 MP)
+
+
+def _detect(img: np.ndarray, method: str, max_keypoints: int):
+    """Keypoints and descriptors. A photo giving fewer than one keypoint per SPARSE_PX pixels (or half
+    of `max_keypoints`) is detected again with the detector's strength threshold halved, up to
+    LOWERINGS times, as OpenSfM does: with low contrast or texture (haze, fields, sand, the soft
+    ground of a low flight) its few strong corners leave too few matches to verify its pairs."""
+    kind = FEATURES.get(method)
+    wanted = min(0.5 * max_keypoints, img.size / SPARSE_PX)
+    for times in range(LOWERINGS + 1):
+        kps, desc = detector(method, 3 * max_keypoints, **kind.lowered(times)).detectAndCompute(img, None)
+        if len(kps) >= wanted or not kind.threshold:
+            break
+    return kps, desc
+
+
 def extract(path: str, camera: Camera, method: str = "sift", megapixels: float = 0.6,
             max_keypoints: int = 2000) -> Features:
     """Detect and describe features of one photo at the working resolution."""
@@ -112,8 +130,7 @@ def extract(path: str, camera: Camera, method: str = "sift", megapixels: float =
     sharpness = float(cv2.meanStdDev(cv2.Laplacian(small, cv2.CV_32F))[1][0, 0] ** 2)  # its variance, in one pass
     t = THUMB * reduce
     thumb = cv2.GaussianBlur(cv2.resize(img, None, fx=t, fy=t, interpolation=cv2.INTER_AREA), (0, 0), 1.5)
-    det = detector(method, 3 * max_keypoints)
-    kps, desc = det.detectAndCompute(small, None)
+    kps, desc = _detect(small, method, max_keypoints)
     if desc is None or not kps:
         return Features(np.zeros((0, 2)), np.zeros((0, 32), np.uint8), thumb, s, sharpness)
     pts = FEATURES.get(method).points(kps)

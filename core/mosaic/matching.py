@@ -83,6 +83,25 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     return sorted(pairs)
 
 
+def bridge_pairs(segment: np.ndarray, xy: np.ndarray, reach: float, neighbours: int,
+                 tried: Set[Tuple[int, int]]) -> List[Tuple[int, int]]:
+    """Candidate pairs joining the segments (labels by frame, -1 unusable) that the verified pairs
+    left apart: each frame's `neighbours` nearest frames of other segments within `reach` (m), not
+    `tried` yet. Frames alone in their segment (water, blur) are left out: their nearest frames
+    were tried already."""
+    sizes = np.bincount(segment[segment >= 0]) if (segment >= 0).any() else np.zeros(0, int)
+    idx = np.flatnonzero((segment >= 0) & np.isfinite(xy).all(1))
+    idx = idx[sizes[segment[idx]] >= 2]
+    if len(set(segment[idx])) < 2:
+        return []
+    dist, near = cKDTree(xy[idx]).query(xy[idx], k=min(len(idx), 4 * neighbours + 1), distance_upper_bound=reach)
+    pairs: Set[Tuple[int, int]] = set()
+    for a, i in enumerate(idx):
+        others = [idx[b] for d, b in zip(dist[a], near[a]) if np.isfinite(d) and segment[idx[b]] != segment[i]]
+        pairs.update(p for p in (tuple(sorted((int(i), int(j)))) for j in others[:neighbours]) if p not in tried)
+    return sorted(pairs)
+
+
 def height_from_pairs(pairs: Sequence[PairMatch], xy: Sequence[Optional[np.ndarray]], cam) -> Optional[float]:
     """Flying height (m) where none is recorded: the median over verified pairs of their GPS shift
     (`xy` by frame, None without GPS) over their image shift (metres per pixel) times the focal
@@ -186,7 +205,9 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, ind
     thresh = cfg.ransac_px * scale
     model = cfg.verify_model or cfg.model
     h, inl = transforms.fit(model, src, dst, thresh)
-    if h is None or inl.sum() < cfg.min_inliers:
+    # as many distinct points of frame i: repeated texture (water, grass) can send many of frame j's
+    # keypoints to one of frame i's, which a transform of scale 0 then fits exactly
+    if h is None or len(np.unique(nearest[good[inl], 0])) < cfg.min_inliers:
         return None
     removed, first = 0, inl.copy()
     vectors = transforms.apply(h, src) - dst

@@ -23,7 +23,7 @@ from .cluster import ThreadMapper, open_mapper, parse_scheduler
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
-from .matching import (NO_POINTS, PairMatch, build_index, candidate_pairs, height_from_pairs, match_pair,
+from .matching import (NO_POINTS, PairMatch, bridge_pairs, build_index, candidate_pairs, height_from_pairs, match_pair,
                        overlap_query, prior_to_ground)
 from .report import run_report
 from .tiles import composite_tiled
@@ -188,19 +188,36 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
     worker, never through here)."""
     mapper = mapper or ThreadMapper(cfg.workers)
     pairs_idx = pairs_to_match(cfg, frames, usable, cam)
-    if any(f.height for f in frames) or not any(f.xy is not None for f in frames):
-        return verify_pairs(cfg, frames, feats, cam, pairs_idx, mon, mapper)
-    # GPS but no recorded height (no XMP relative altitude: most drones but DJI's): the footprint, and so
-    # the other lines' frames to match, comes from the sequence pairs' image shift against their GPS shift
-    first = verify_pairs(cfg, frames, feats, cam, pairs_idx, mon.sub(0.0, 0.5), mapper)
-    h = height_from_pairs(first, [f.xy for f in frames], cam)
-    if not h:
-        return first
-    wanted = set(pairs_to_match(cfg, frames, usable, cam, h))
-    more = sorted(wanted - set(pairs_idx))
-    log.info("no recorded flying height: %.1f m from the GPS and image shifts of %d sequence pairs; %d pairs "
-             "across lines added", h, len(first), len(more))
-    return [p for p in first if (p.i, p.j) in wanted] + verify_pairs(cfg, frames, feats, cam, more, mon.sub(0.5, 1.0), mapper)
+    heights = [f.height for f in frames if f.height]
+    if heights or not any(f.xy is not None for f in frames):
+        pairs = verify_pairs(cfg, frames, feats, cam, pairs_idx, mon.sub(0.0, 0.9), mapper)
+        h = float(np.median(heights)) if heights else None
+    else:
+        # GPS but no recorded height (no XMP relative altitude: most drones but DJI's): the footprint, and so
+        # the other lines' frames to match, comes from the sequence pairs' image shift against their GPS shift
+        first = verify_pairs(cfg, frames, feats, cam, pairs_idx, mon.sub(0.0, 0.45), mapper)
+        h = height_from_pairs(first, [f.xy for f in frames], cam)
+        if not h:
+            return first
+        wanted = set(pairs_to_match(cfg, frames, usable, cam, h))
+        more = sorted(wanted - set(pairs_idx))
+        log.info("no recorded flying height: %.1f m from the GPS and image shifts of %d sequence pairs; %d pairs "
+                 "across lines added", h, len(first), len(more))
+        pairs = [p for p in first if (p.i, p.j) in wanted] + verify_pairs(cfg, frames, feats, cam, more,
+                                                                           mon.sub(0.45, 0.9), mapper)
+        pairs_idx = sorted(set(pairs_idx) | wanted)
+    if not h or not any(f.xy is not None for f in frames):
+        return pairs
+    # a low sidelap (30-40 %) puts the next line beyond the radius of pairs_to_match: segments left apart
+    # are tried again out to the footprint's long side, the farthest side-by-side frames still overlap
+    xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
+    reach = h / cam.fx * max(cam.width, cam.height)
+    more = bridge_pairs(placement.components(len(frames), pairs, usable), xy, reach, cfg.neighbours, set(pairs_idx))
+    if not more:
+        return pairs
+    bridges = verify_pairs(cfg, frames, feats, cam, more, mon.sub(0.9, 1.0), mapper)
+    log.info("%d of %d pairs tried between segments the other pairs left apart were verified", len(bridges), len(more))
+    return pairs + bridges
 
 
 def verify_pairs(cfg: MosaicConfig, frames: List[Frame], feats, cam: Camera, pairs_idx: Sequence[Tuple[int, int]],
