@@ -15,7 +15,8 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
-from uavmosaic.core.mosaic.seams import SeamFrame, _fill_holes, _holds_lean, neighbour_pairs, pair_windows
+from uavmosaic.core.mosaic.seams import (SeamFrame, _clash, _fill_holes, _holds_lean, _Lock, neighbour_pairs,
+                                         pair_windows)
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -173,6 +174,19 @@ def test_owner_must_hold_the_lean():
     assert _holds_lean(fr, blob, (45, 60), 0.25)  # x 60-65: the roof at most at 70
     assert not _holds_lean(fr, blob, (45, 85), 0.25)  # x 85-90: the roof reaches 103, outside
     assert _holds_lean(fr, blob, (45, 85), 0.1)  # a lower object: 94
+
+
+def test_locks_clash_only_beyond_their_margins():
+    """Two objects locked to different frames clash when their views overlap by more than the
+    margins (3 px each): touching margins leave room for a seam, a shared owner never clashes."""
+    def lock(c0, owner, width=20):
+        view = np.ones((20, width), bool)
+        return _Lock((0, 20, c0, c0 + width), view, owner, (0, 20, c0, c0 + width), view)
+
+    assert not _clash(lock(0, 1), lock(20, 2), 3)  # side by side
+    assert not _clash(lock(0, 1), lock(16, 2), 3)  # 4 px overlap: within the two margins
+    assert _clash(lock(0, 1), lock(12, 2), 3)  # 8 px: the objects' own pixels overlap
+    assert not _clash(lock(0, 1), lock(12, 1), 3)  # one owner: no seam between them
 
 
 def test_channel_gains_even_out_the_mosaic(runs):

@@ -221,18 +221,35 @@ def _disagree(a: np.ndarray, b: np.ndarray, cov: np.ndarray, ks: int, o: SeamOpt
     return cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
 
 
+@dataclass
+class _Lock:
+    """One raised object locked to a frame: the object (`blob` over window `win`), its owner, and the
+    owner's view of it (`view` over `view_win`, which holds the blob). A `fixed` lock (part of an
+    object no frame covers whole) is never moved."""
+
+    win: Tuple[int, int, int, int]
+    blob: np.ndarray
+    owner: int
+    view_win: Tuple[int, int, int, int]
+    view: np.ndarray
+    fixed: bool = False
+
+
 def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions,
                  cell_m: float, sample: Optional[Sampler] = None) -> np.ndarray:
     """Each raised object (`_objects`, grown by the margin) to one frame: among the frames whose
     nadir cells it touches and that cover all of it, the nearest on average (it leans least there)
     that holds its lean (`_holds_lean`) and whose own view of it (`_own_view`) stays inside the
-    frame; else the nearest that covers it, else the one covering most of it, over its part. The
-    lock is each object and, where no object lies, its owner's view."""
+    frame; else the nearest that covers it, else the one covering most of it, over its part. Two
+    objects whose views clash under different owners then share one frame (`_share_clashing`).
+    The lock is each object and, where no object lies, its owner's view."""
     owners = np.full(raised.shape, -1, np.int32)
     nadirs = np.array([fr.nadir for fr in frames])
     margin = _px(o.blob_margin_m, cell_m)
     grow = np.ones((2 * margin + 1,) * 2, np.uint8)
+    locks: List[_Lock] = []
     for part, (r0, r1, c0, c1) in _objects(raised, o, cell_m, margin):
+        win = (r0, r1, c0, c1)
         blob = cv2.dilate(part, grow) > 0
         # what no frame covers (the blob grown past the coverage's edge) cannot be owned: it does not count
         blob &= labels[r0:r1, c0:c1] >= 0
@@ -249,24 +266,102 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
             # no frame covers it all (objects merged across a coverage edge): the nearest of those
             # covering nearly all of it over its part, the rest to the frame covering most of the rest
             best = next((k for k in near if share[k] >= o.near_full), max(ks, key=share.get))
-            owners[r0:r1, c0:c1][blob & covers[best]] = best
+            pieces = [(blob & covers[best], best)]
             rest = blob & ~covers[best]
             if rest.any():
                 other = max(ks, key=lambda k: covers[k][rest].sum())
-                owners[r0:r1, c0:c1][rest & covers[other]] = other
+                pieces.append((rest & covers[other], other))
+            locks += [_Lock(win, m, int(k), win, m, fixed=True) for m, k in pieces]
             continue
         holds = [k for k in full if _holds_lean(frames[k], blob, (r0, c0), o.lean)] or full[:1]
-        owner, view_win, view = holds[0], (r0, r1, c0, c1), blob
+        lock = _Lock(win, blob, holds[0], win, blob)
         for k in holds if sample is not None else ():
-            seen = _own_view(frames, labels, k, blob, (r0, r1, c0, c1), sample, o, cell_m)
+            seen = _own_view(frames, labels, k, blob, win, sample, o, cell_m)
             if k == holds[0] or seen[2]:
-                owner, view_win, view = k, seen[0], seen[1]
+                lock = _Lock(win, blob, k, seen[0], seen[1])
             if seen[2]:
                 break
-        owners[r0:r1, c0:c1][blob] = owner
-        sub = owners[view_win[0]:view_win[1], view_win[2]:view_win[3]]
-        sub[view & (sub < 0)] = owner
+        locks.append(lock)
+    if sample is not None:
+        _share_clashing(frames, labels, locks, sample, o, cell_m)
+    for lk in locks:
+        owners[lk.win[0]:lk.win[1], lk.win[2]:lk.win[3]][lk.blob] = lk.owner
+    for lk in locks:
+        sub = owners[lk.view_win[0]:lk.view_win[1], lk.view_win[2]:lk.view_win[3]]
+        sub[lk.view & (sub < 0)] = lk.owner
     return owners
+
+
+def _clash(a: _Lock, b: _Lock, pad: int) -> bool:
+    """Whether two locks under different owners overlap beyond their margins: their views, each
+    shrunk by `pad` pixels, share a pixel (there, whatever the seam, one object is cut)."""
+    if a.owner == b.owner:
+        return False
+    r0, r1 = max(a.view_win[0], b.view_win[0]), min(a.view_win[1], b.view_win[1])
+    c0, c1 = max(a.view_win[2], b.view_win[2]), min(a.view_win[3], b.view_win[3])
+    if r1 - r0 <= 2 * pad or c1 - c0 <= 2 * pad:
+        return False
+    shrink = np.ones((2 * pad + 1,) * 2, np.uint8)
+
+    def inner(lk: _Lock) -> np.ndarray:
+        v0, v1, u0, u1 = lk.view_win
+        # shrunk over a frame of `pad` around the common box, so that the box's edge does not shrink it
+        a0, a1, b0, b1 = max(v0, r0 - pad), min(v1, r1 + pad), max(u0, c0 - pad), min(u1, c1 + pad)
+        m = cv2.erode(lk.view[a0 - v0:a1 - v0, b0 - u0:b1 - u0].astype(np.uint8), shrink,
+                      borderType=cv2.BORDER_CONSTANT, borderValue=0)
+        return m[r0 - a0:r1 - a0, c0 - b0:c1 - b0] > 0
+
+    return bool((inner(a) & inner(b)).any())
+
+
+def _share_clashing(frames: Sequence[SeamFrame], labels: np.ndarray, locks: List[_Lock], sample: Sampler,
+                    o: SeamOptions, cell_m: float) -> None:
+    """Two raised objects on either side of the seam between their owners lean toward each other
+    there (each owner sees its object from the far side): where their views overlap, no seam
+    between those owners keeps both whole. Such a pair moves to one frame: the nearest-nadir one
+    (over both objects) that covers both, holds their lean, keeps both views inside it, and leaves
+    them no more clashes with their other neighbours than before. One pass over the locks."""
+    pad = _px(o.blob_margin_m, cell_m)
+    nadirs = np.array([fr.nadir for fr in frames])
+    extent = np.array([[*fr.outline.min(0), *fr.outline.max(0)] for fr in frames])
+    boxes = np.array([lk.view_win for lk in locks], np.int64).reshape(-1, 4)
+
+    def near(m: int) -> List[int]:
+        r0, r1, c0, c1 = boxes[m]
+        hit = (boxes[:, 0] < r1) & (boxes[:, 1] > r0) & (boxes[:, 2] < c1) & (boxes[:, 3] > c0)
+        return [int(j) for j in np.nonzero(hit)[0] if j != m]
+
+    def covering(lk: _Lock) -> set:
+        r0, r1, c0, c1 = lk.win
+        inside = (extent[:, 0] <= c0) & (extent[:, 1] <= r0) & (extent[:, 2] >= c1 - 1) & (extent[:, 3] >= r1 - 1)
+        return {int(k) for k in np.nonzero(inside)[0] if poly_mask(frames[k].outline, *lk.win)[lk.blob].all()}
+
+    def distance(lk: _Lock, k: int) -> float:
+        rr, cc = np.nonzero(lk.blob)
+        return float(np.hypot(cc + lk.win[2] - nadirs[k][0], rr + lk.win[0] - nadirs[k][1]).sum())
+
+    def moved(lk: _Lock, k: int) -> Optional[_Lock]:
+        if lk.owner == k:
+            return lk
+        if not _holds_lean(frames[k], lk.blob, (lk.win[0], lk.win[2]), o.lean):
+            return None
+        win, view, clear = _own_view(frames, labels, k, lk.blob, lk.win, sample, o, cell_m)
+        return _Lock(lk.win, lk.blob, k, win, view) if clear else None
+
+    for i in range(len(locks)):
+        for j in near(i):
+            x, y = locks[i], locks[j]
+            if x.fixed or y.fixed or not _clash(x, y, pad):
+                continue
+            others = [locks[n] for n in set(near(i)) | set(near(j)) if n not in (i, j)]
+            before = sum(_clash(x, z, pad) + _clash(y, z, pad) for z in others)
+            for k in sorted(covering(x) & covering(y), key=lambda k: distance(x, k) + distance(y, k)):
+                mx = moved(x, k)
+                my = moved(y, k) if mx is not None else None
+                if my is None or sum(_clash(mx, z, pad) + _clash(my, z, pad) for z in others) > before:
+                    continue
+                locks[i], locks[j], boxes[i], boxes[j] = mx, my, mx.view_win, my.view_win
+                break
 
 
 def _holds_lean(fr: SeamFrame, blob: np.ndarray, origin: Tuple[int, int], lean: float) -> bool:
