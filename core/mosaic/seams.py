@@ -331,14 +331,15 @@ def _share_clashing(frames: Sequence[SeamFrame], labels: np.ndarray, locks: List
         hit = (boxes[:, 0] < r1) & (boxes[:, 1] > r0) & (boxes[:, 2] < c1) & (boxes[:, 3] > c0)
         return [int(j) for j in np.nonzero(hit)[0] if j != m]
 
-    def covering(lk: _Lock) -> set:
+    def covering(lk: _Lock, among: np.ndarray) -> np.ndarray:
         r0, r1, c0, c1 = lk.win
-        inside = (extent[:, 0] <= c0) & (extent[:, 1] <= r0) & (extent[:, 2] >= c1 - 1) & (extent[:, 3] >= r1 - 1)
-        return {int(k) for k in np.nonzero(inside)[0] if poly_mask(frames[k].outline, *lk.win)[lk.blob].all()}
+        e = extent[among]
+        among = among[(e[:, 0] <= c0) & (e[:, 1] <= r0) & (e[:, 2] >= c1 - 1) & (e[:, 3] >= r1 - 1)]
+        return np.array([k for k in among if poly_mask(frames[k].outline, *lk.win)[lk.blob].all()], int)
 
-    def distance(lk: _Lock, k: int) -> float:
+    def distance(lk: _Lock, ks: np.ndarray) -> np.ndarray:
         rr, cc = np.nonzero(lk.blob)
-        return float(np.hypot(cc + lk.win[2] - nadirs[k][0], rr + lk.win[0] - nadirs[k][1]).sum())
+        return np.hypot(cc[None] + lk.win[2] - nadirs[ks, :1], rr[None] + lk.win[0] - nadirs[ks, 1:]).sum(1)
 
     def moved(lk: _Lock, k: int) -> Optional[_Lock]:
         if lk.owner == k:
@@ -355,7 +356,9 @@ def _share_clashing(frames: Sequence[SeamFrame], labels: np.ndarray, locks: List
                 continue
             others = [locks[n] for n in set(near(i)) | set(near(j)) if n not in (i, j)]
             before = sum(_clash(x, z, pad) + _clash(y, z, pad) for z in others)
-            for k in sorted(covering(x) & covering(y), key=lambda k: distance(x, k) + distance(y, k)):
+            ks = covering(y, covering(x, np.arange(len(frames))))
+            for k in ks[np.argsort(distance(x, ks) + distance(y, ks), kind="stable")]:
+                k = int(k)
                 mx = moved(x, k)
                 my = moved(y, k) if mx is not None else None
                 if my is None or sum(_clash(mx, z, pad) + _clash(my, z, pad) for z in others) > before:
