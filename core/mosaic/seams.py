@@ -11,7 +11,9 @@ clearly above the solved ground. The evidence is closed, filled and split into o
 object is given whole, before the cuts run, to the nearest-nadir frame that covers it and holds
 its lean (the roof of a tall object is pushed away from each nadir by relief displacement), so the
 seams go around it and it is sampled from its most vertical view. The lock grows by that frame's
-own view of the object: within its lean, where its colours disagree with another frame's.
+own view of the object: within its lean, where its colours disagree with another frame's. Two
+objects whose views overlap under different owners (each leans toward the seam between them) then
+share one frame when one holds both.
 """
 from __future__ import annotations
 
