@@ -60,7 +60,7 @@ def test_hazy_photos_keep_their_metadata_and_lose_the_default_keypoints(haze_fli
     grey = cv2.imread(str(photo), cv2.IMREAD_GRAYSCALE)
     default = len(detector("sift", 6000).detect(grey, None))
     found = len(features.extract(str(photo), Camera.load(haze_flight.camera_json), "sift", 0.6, 2000).points)
-    assert default < 0.25 * 2000 * grey.size / 0.6e6 < found  # too few to verify pairs; lowered, enough
+    assert default < grey.size / features.SPARSE_PX < found  # too few to verify pairs; lowered, enough
 
 
 def test_hazy_flight_is_mosaicked_as_well_as_a_clear_one(haze_flight, tmp_path: Path) -> None:

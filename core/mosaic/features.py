@@ -104,7 +104,7 @@ def read_gray(path: str, camera: Camera, megapixels: float) -> Tuple[np.ndarray,
 
 
 LOWERINGS = 2
-SPARSE_PX = 600  # working pixels per keypoint below which a photo is detected again (1,000 in 0.6 MP)
+SPARSE_PX = 1000  # working pixels per keypoint beyond which a photo is detected again (under 600 in 0.6 MP)
 
 
 def _detect(img: np.ndarray, method: str, max_keypoints: int):
