@@ -99,3 +99,22 @@ def test_lines_left_apart_by_a_low_sidelap_are_joined(tmp_path: Path) -> None:
     build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(out)))
     acc = raster_accuracy(out, tmp_path / "flight" / "truth" / "orthophoto.tif")
     assert acc.relative_rmse_gsd < 2.0, acc
+
+
+def test_lines_tied_only_at_their_turns_are_matched_across(tmp_path: Path) -> None:
+    """Three lines at 28 % sidelap, without XMP: the next line lies beyond the pair radius, so the
+    lines were tied only at their turns and drifted apart between them (3.25 GSD relative, median
+    2.45 on PyPI); each frame with no other line's frame within the radius now takes its nearest
+    within three quarters of the footprint's long side."""
+    from test_orientation import drop_xmp
+
+    flight = sim.run_simulation(sim.SimulationConfig(
+        seed=1, width=640, height=480, altitude=120.0, hfov_deg=50.0, lines=3, frames_per_line=8, sidelap=0.28,
+        forward_overlap=0.62, tilt_jitter_deg=2.0, yaw_jitter_deg=5.0, buildings=8, water=False, gcp_targets=0),
+        tmp_path / "flight")
+    for p in Path(flight.images_dir).glob("*.jpg"):
+        drop_xmp(p)
+    out = tmp_path / "lines.tif"
+    build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(out)))
+    acc = raster_accuracy(out, tmp_path / "flight" / "truth" / "orthophoto.tif")
+    assert acc.relative_rmse_gsd < 1.2, acc

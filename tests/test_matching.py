@@ -100,6 +100,23 @@ def test_neighbours_bound_the_sequence_window_and_the_other_lines():
     assert all(abs(i - j) <= 1 for i, j in candidate_pairs(20, [True] * 20, 1, None, None))
 
 
+def test_a_line_beyond_the_radius_is_paired_within_the_reach_across():
+    """Lines 50 m apart, beyond the 45 m radius: frames with no other line's frame within the radius take
+    their nearest within `across`; where one lies within the radius, `across` changes nothing."""
+    from uavmosaic.core.mosaic.matching import candidate_pairs
+
+    line = np.arange(10) * 20.0
+    xy = np.r_[np.c_[line, np.zeros(10)], np.c_[line[::-1], np.full(10, 50.0)]]
+    crossing = lambda pairs: [(i, j) for i, j in pairs if (i < 10) != (j < 10)]  # noqa: E731
+    turn = {(8, 11), (9, 10), (9, 11), (8, 10)}  # the turn joins the lines in sequence
+    assert set(crossing(candidate_pairs(20, [True] * 20, 3, xy, 45.0))) <= turn
+    wide = crossing(candidate_pairs(20, [True] * 20, 3, xy, 45.0, across=70.0))
+    assert len(wide) > 10 and all(np.hypot(*(xy[i] - xy[j])) < 70.0 for i, j in wide)
+    near = xy.copy()
+    near[10:, 1] = 40.0
+    assert candidate_pairs(20, [True] * 20, 3, near, 45.0, 70.0) == candidate_pairs(20, [True] * 20, 3, near, 45.0)
+
+
 def test_a_loosely_verified_pair_is_held_to_the_strict_threshold():
     """While the lens is unknown pairs are verified within 2 x RANSAC_PX; if it stays unknown each pair keeps
     only the inliers within RANSAC_PX of its similarity, refitted (and is dropped below the minimum)."""

@@ -60,9 +60,11 @@ NO_POINTS = np.zeros((0, 2))
 
 
 def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
-                    xy: Optional[np.ndarray], radius: Optional[float]) -> List[Tuple[int, int]]:
+                    xy: Optional[np.ndarray], radius: Optional[float],
+                    across: Optional[float] = None) -> List[Tuple[int, int]]:
     """Z = {A±1..A±n} in sequence (within `radius` when GPS is known), plus with GPS each frame's
-    n nearest frames within `radius` outside its sequence window (the other lines): n bounds both."""
+    n nearest frames within `radius` outside its sequence window (the other lines): n bounds both.
+    A frame with none there takes its n nearest within `across` (a low sidelap's next line)."""
     pairs: Set[Tuple[int, int]] = set()
     idx = [k for k in range(n_frames) if usable[k]]
     for a, i in enumerate(idx):
@@ -74,10 +76,12 @@ def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
     pts = xy[idx]
     tree = cKDTree(pts)
     k = min(len(idx), 3 * neighbours + 1)
-    dist, near = tree.query(pts, k=k, distance_upper_bound=radius)
+    dist, near = tree.query(pts, k=k, distance_upper_bound=max(radius, across or radius))
     for a in range(len(idx)):
-        others = [b for d, b in zip(np.atleast_1d(dist[a]), np.atleast_1d(near[a]))
-                  if np.isfinite(d) and abs(b - a) > neighbours][:neighbours]
+        found = [(d, b) for d, b in zip(np.atleast_1d(dist[a]), np.atleast_1d(near[a]))
+                 if np.isfinite(d) and abs(b - a) > neighbours]
+        others = [b for d, b in found if d < radius] or [b for _, b in found]
+        others = others[:neighbours]
         for b in others:
             pairs.add(tuple(sorted((idx[a], idx[b]))))
     return sorted(pairs)

@@ -172,10 +172,13 @@ def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], c
     if not (any(f.xy is not None for f in frames) and heights):
         return candidate_pairs(n, usable, cfg.neighbours, None, None)
     xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
-    foot = np.median(heights) / cam.fx * 0.5 * (cam.width + cam.height)
-    radius = 0.75 * foot  # centres this close can overlap, whatever the heading
+    metres_px = np.median(heights) / cam.fx
+    radius = 0.75 * metres_px * 0.5 * (cam.width + cam.height)  # centres this close can overlap, whatever the heading
+    # the other lines' frames, found by nearness (n bound them), within three quarters of the footprint's
+    # long side: lines flown across it at a sidelap of 30-40 % lie beyond `radius`
+    across = 0.75 * metres_px * max(cam.width, cam.height)
     usable_xy = [u and f.xy is not None for u, f in zip(usable, frames)]
-    pairs_idx = candidate_pairs(n, usable_xy, cfg.neighbours, np.nan_to_num(xy), radius)
+    pairs_idx = candidate_pairs(n, usable_xy, cfg.neighbours, np.nan_to_num(xy), radius, across)
     seq = candidate_pairs(n, usable, min(cfg.neighbours, 2), None, None)
     return sorted(set(pairs_idx) | set(seq))
 
