@@ -82,22 +82,27 @@ def test_bridge_pairs_join_segments_only() -> None:
     assert bridge_pairs(np.zeros(8, int), xy, 60.0, 2, set()) == []
 
 
+def _mosaic_without_xmp(cfg: "sim.SimulationConfig", tmp_path: Path):
+    """The written raster's accuracy for the flight `cfg` with its XMP dropped, mosaicked with the defaults."""
+    from test_orientation import drop_xmp
+
+    flight = sim.run_simulation(cfg, tmp_path / "flight")
+    for p in Path(flight.images_dir).glob("*.jpg"):
+        drop_xmp(p)
+    out = tmp_path / "mosaic.tif"
+    build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(out)))
+    return raster_accuracy(out, tmp_path / "flight" / "truth" / "orthophoto.tif")
+
+
 def test_lines_left_apart_by_a_low_sidelap_are_joined(tmp_path: Path) -> None:
     """Two lines at 34 % sidelap, 16:9 photos without XMP and a strong barrel lens: the next line lies
     beyond the pair radius and the turn's pairs fail, so the lines were placed apart by GPS alone
     (6.8 GSD relative on PyPI); the pairs tried out to the footprint's long side join them."""
-    from test_orientation import drop_xmp
-
-    flight = sim.run_simulation(sim.SimulationConfig(
+    acc = _mosaic_without_xmp(sim.SimulationConfig(
         seed=107, width=960, height=540, altitude=60.0, hfov_deg=63.8, lines=2, frames_per_line=6,
         forward_overlap=0.805, sidelap=0.338, heading_deg=209.8, yaw_jitter_deg=4.5, k1=-0.135, k2=0.017, k3=0.0,
         p1=0.0, p2=0.0, buildings=3, building_max_height_m=9.9, water=True, gps_sigma_m=2.07, gps_bias_m=2.84,
-        attitude_sigma_deg=1.86, xmp_attitude=False, gcp_targets=0), tmp_path / "flight")
-    for p in Path(flight.images_dir).glob("*.jpg"):
-        drop_xmp(p)
-    out = tmp_path / "side.tif"
-    build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(out)))
-    acc = raster_accuracy(out, tmp_path / "flight" / "truth" / "orthophoto.tif")
+        attitude_sigma_deg=1.86, xmp_attitude=False, gcp_targets=0), tmp_path)
     assert acc.relative_rmse_gsd < 2.0, acc
 
 
@@ -106,15 +111,8 @@ def test_lines_tied_only_at_their_turns_are_matched_across(tmp_path: Path) -> No
     lines were tied only at their turns and drifted apart between them (3.25 GSD relative, median
     2.45 on PyPI); each frame with no other line's frame within the radius now takes its nearest
     within three quarters of the footprint's long side."""
-    from test_orientation import drop_xmp
-
-    flight = sim.run_simulation(sim.SimulationConfig(
+    acc = _mosaic_without_xmp(sim.SimulationConfig(
         seed=1, width=640, height=480, altitude=120.0, hfov_deg=50.0, lines=3, frames_per_line=8, sidelap=0.28,
         forward_overlap=0.62, tilt_jitter_deg=2.0, yaw_jitter_deg=5.0, buildings=8, water=False, gcp_targets=0),
-        tmp_path / "flight")
-    for p in Path(flight.images_dir).glob("*.jpg"):
-        drop_xmp(p)
-    out = tmp_path / "lines.tif"
-    build_orthomosaic(MosaicConfig(images=flight.images_dir, output=str(out)))
-    acc = raster_accuracy(out, tmp_path / "flight" / "truth" / "orthophoto.tif")
+        tmp_path)
     assert acc.relative_rmse_gsd < 1.2, acc

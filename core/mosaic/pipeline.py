@@ -14,7 +14,6 @@ import numpy as np
 
 from . import layers
 from . import placement
-from . import transforms
 from ..camera.model import Camera
 from ..camera.resolve import resolve_camera
 from ..errors import InputError, RegistrationError
@@ -162,6 +161,11 @@ def extract_features(cfg: MosaicConfig, frames: List[Frame], cam: Camera, mon: M
     return feats, usable, reasons
 
 
+def _positions(frames: List[Frame]) -> np.ndarray:
+    """The frames' GPS positions (m, survey origin), NaN where a frame has none."""
+    return np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
+
+
 def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], cam: Camera,
                    height: Optional[float] = None) -> List[Tuple[int, int]]:
     """Candidate pairs: the sequence window, plus (with GPS) frames whose centres are close
@@ -171,7 +175,7 @@ def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], c
     heights = [f.height for f in frames if f.height] or ([height] if height else [])
     if not (any(f.xy is not None for f in frames) and heights):
         return candidate_pairs(n, usable, cfg.neighbours, None, None)
-    xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
+    xy = _positions(frames)
     metres_px = np.median(heights) / cam.fx
     radius = 0.75 * metres_px * 0.5 * (cam.width + cam.height)  # centres this close can overlap, whatever the heading
     # the other lines' frames, found by nearness (n bound them), within three quarters of the footprint's
@@ -213,9 +217,9 @@ def match_frames(cfg: MosaicConfig, frames: List[Frame], feats, usable: List[boo
         return pairs
     # a low sidelap (30-40 %) puts the next line beyond the radius of pairs_to_match: segments left apart
     # are tried again out to the footprint's long side, the farthest side-by-side frames still overlap
-    xy = np.array([f.xy if f.xy is not None else [np.nan, np.nan] for f in frames])
     reach = h / cam.fx * max(cam.width, cam.height)
-    more = bridge_pairs(placement.components(len(frames), pairs, usable), xy, reach, cfg.neighbours, set(pairs_idx))
+    more = bridge_pairs(placement.components(len(frames), pairs, usable), _positions(frames), reach, cfg.neighbours,
+                        set(pairs_idx))
     if not more:
         return pairs
     bridges = verify_pairs(cfg, frames, feats, cam, more, mon.sub(0.9, 1.0), mapper)
