@@ -259,3 +259,30 @@ def test_photos_without_recorded_height_match_the_other_line(flight, tmp_path: P
     assert all(f.height is None for f in state.frames)
     assert any(abs(p.i - p.j) > cfg.neighbours for p in state.pairs)
     live.remove_reduced(lcfg.preview_path)
+
+
+def test_a_line_beyond_the_pair_radius_is_placed_in_the_preview(tmp_path: Path):
+    """Three lines at 28 % sidelap without XMP: the previous line lies beyond the overlap reach of the
+    mean footprint side, so the third line matched nothing of the second and waited to the end (16 of
+    24 frames placed live); each frame with no earlier line's frame within reach now takes its nearest
+    within three quarters of the footprint's long side, as the batch pairs do."""
+    from test_orientation import drop_xmp
+
+    from uavmosaic.core.mosaic import live
+
+    flight = sim.run_simulation(sim.SimulationConfig(
+        seed=5, width=640, height=480, altitude=120.0, hfov_deg=50.0, lines=3, frames_per_line=8, sidelap=0.28,
+        forward_overlap=0.62, tilt_jitter_deg=2.0, yaw_jitter_deg=5.0, buildings=8, water=False, gcp_targets=0),
+        tmp_path / "flight")
+    for p in Path(flight.images_dir).glob("*.jpg"):
+        drop_xmp(p)
+    cfg = MosaicConfig(images=flight.images_dir, output=str(tmp_path / "m.tif"), workers=1)
+    lcfg = LiveConfig(cfg, refine_every=4)
+    state = live.LiveState()
+    for p in _photos(flight):
+        live.add_photo(lcfg, state, p)
+    live.update_preview(lcfg, state, [], len(state.frames))
+    assert len(state.ground) == flight.frames
+    assert {(p.i // 8, p.j // 8) for p in state.pairs if p.i // 8 != p.j // 8} >= {(1, 0), (2, 1)}
+    acc = raster_accuracy(str(lcfg.preview_path), flight.orthophoto, window=24)
+    assert acc.relative_rmse_m <= 2.5 * acc.gsd_m and acc.absolute_rmse_m <= 6.0 * acc.gsd_m, acc

@@ -174,7 +174,8 @@ def _new_frame(cfg: MosaicConfig, state: LiveState, path: Path) -> Frame:
 def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
     """Earlier read frames to match frame k with, as pairs_to_match: the last `neighbours` to arrive
     (with GPS only those within overlap reach, and always the last two), plus the `neighbours` nearest
-    by GPS within reach among the others (other flight lines)."""
+    by GPS within reach among the others (other flight lines), or with none there the `neighbours`
+    nearest within three quarters of the footprint's long side (a low sidelap's previous line)."""
     usable = [i for i in range(k) if state.feats[i] is not None]
     recent = usable[-cfg.neighbours:]
     f, cam = state.frames[k], state.camera
@@ -184,13 +185,15 @@ def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
     if f.xy is None or not height:
         return recent
     reach = 0.75 * height / cam.fx * 0.5 * (cam.width + cam.height)
+    across = 0.75 * height / cam.fx * max(cam.width, cam.height)
 
     def dist(i: int) -> float:
         return float(np.hypot(*(state.frames[i].xy - f.xy))) if state.frames[i].xy is not None else np.inf
 
     near = sorted((dist(i), i) for i in usable if i not in recent and state.frames[i].xy is not None)
     window = [i for i in recent if i in recent[-2:] or dist(i) < reach]
-    return window + [i for d, i in near[:cfg.neighbours] if d < reach]
+    others = [i for d, i in near if d < reach] or [i for d, i in near if d < across]
+    return window + others[:cfg.neighbours]
 
 
 def _match_new(cfg: MosaicConfig, state: LiveState, k: int) -> int:
