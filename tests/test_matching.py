@@ -1,5 +1,7 @@
 """Keypoint spreading, descriptor storage and the depth-disparity analysis of matches, against
 exact two-view geometry."""
+from dataclasses import replace
+
 import numpy as np
 
 from uavmosaic.core.mosaic import disparity
@@ -185,3 +187,38 @@ def test_matches_piled_on_one_keypoint_do_not_verify_a_pair():
     fj = features.Features(transforms.apply(np.linalg.inv(shift), pts_i[:40]), desc_i[:40], thumb, 1.0, 1.0)
     pair = match_pair(0, 1, fi, fj, cfg)
     assert pair is not None and np.allclose(pair.transform, shift, atol=1e-6)
+
+
+def test_a_wide_lens_tilted_off_nadir_is_verified_by_a_homography():
+    """Two frames of an 84 deg barrel lens (unknown yet: EXIF, no distortion model) at 50 m over flat
+    ground, 2 deg apart in tilt (no XMP to say so): perspective and distortion at the frame edges
+    leave a similarity only a band of inliers, below the confidence that verifies a pair, so the line
+    broke there; a homography verifies it, and the pair keeps more of the ground matches, with a
+    similarity fitted to them for the placement."""
+    rng = np.random.default_rng(11)
+    lens = replace(Camera.from_hfov(720, 480, 84.0), k1=-0.17, k2=0.02)
+    Ri, Rj = rotation_nadir(10.0, 1.9, -1.3), rotation_nadir(12.0, 0.9, 0.6)
+    Ci, Cj = np.array([0.0, 0.0, 50.0]), np.array([4.0, 22.0, 50.0])
+    P = np.c_[rng.uniform([-45, -20], [50, 45], (700, 2)), np.zeros(700)]
+    xi, xj = lens.project((P - Ci) @ Ri), lens.project((P - Cj) @ Rj)
+    ok = ((xi >= 0) & (xi < [720, 480]) & (xj >= 0) & (xj < [720, 480])).all(1)
+    xi, xj, n = xi[ok], xj[ok], int(ok.sum())
+    thumb = np.zeros((8, 8, 3), np.uint8)
+    desc = rng.integers(0, 256, (n + 200, 128)).astype(np.uint8)  # a quarter false matches, as on the flight
+    noise = rng.normal(0, 0.7, (2, n, 2))
+    fi = features.Features(np.r_[xi + noise[0], rng.uniform(0, [720, 480], (200, 2))], desc, thumb, 1.0, 1.0)
+    fj = features.Features(np.r_[xj + noise[1], rng.uniform(0, [720, 480], (200, 2))], desc, thumb, 1.0, 1.0)
+    cfg = MatchConfig(method="sift", ransac_px=6.0)  # RANSAC_PX x 2 while the lens is unknown
+    _, inl = transforms.fit("similarity", fj.points, fi.points, 6.0)
+    assert inl.sum() < 8 + 0.3 * (n + 200)  # a similarity alone does not verify the pair
+    pair = match_pair(0, 1, fi, fj, cfg, centre=(lens.cx, lens.cy))
+    assert pair is not None and pair.inliers > max(inl.sum(), 0.5 * n)
+    ray = Rj @ np.array([0.0, 0.0, 1.0])  # the ground frame j's principal point sees, in frame i
+    seen = lens.project((Cj - Cj[2] / ray[2] * ray - Ci)[None] @ Ri)
+    centre = np.array([[lens.cx, lens.cy]])
+
+    def miss(W) -> float:
+        return float(np.hypot(*(transforms.apply(W, centre) - seen)[0]))
+
+    # as near as a similarity gets there: no further than the one fitted to all the true matches (9.6 px)
+    assert miss(pair.transform) <= miss(transforms.similarity_lsq(xj, xi))

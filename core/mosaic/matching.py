@@ -208,19 +208,21 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, ind
     scale = 1.0 / fi.scale
     thresh = cfg.ransac_px * scale
     model = cfg.verify_model or cfg.model
-    h, inl = transforms.fit(model, src, dst, thresh)
-    # as many distinct points of frame i: repeated texture (water, grass) can send many of frame j's
-    # keypoints to one of frame i's, which a transform of scale 0 then fits exactly
-    if h is None or len(np.unique(nearest[good[inl], 0])) < cfg.min_inliers:
+    depth = cfg.disparity_px is None or cfg.disparity_px > 0
+    fit = _verified(model, src, dst, nearest[good, 0], thresh, len(good), cfg.min_inliers,
+                    centre if depth else None)
+    if fit is None and model == "similarity":
+        # a wide lens a degree or two off nadir (no XMP to say so), or its barrel distortion while the lens is
+        # unknown, bends the overlap beyond a similarity (84 deg at 50 m, 2 deg apart: 51 of 186 matches
+        # inliers, 137 of a homography): verified by a homography, as OpenCV's stitcher does
+        model = "projective"
+        fit = _verified(model, src, dst, nearest[good, 0], thresh, len(good), cfg.min_inliers,
+                        centre if depth else None)
+    if fit is None:
         return None
+    h, inl, off_plane, conf = fit
     removed, first = 0, inl.copy()
     vectors = transforms.apply(h, src) - dst
-    depth = cfg.disparity_px is None or cfg.disparity_px > 0
-    off_plane = int((disparity.parallax(h, src, dst, centre, thresh) & ~inl).sum()) if depth and centre is not None else 0
-    # verified on the RANSAC fit, as OpenCV's stitcher; the disparity filter only refines it
-    conf = int(first.sum()) / (8.0 + 0.3 * (len(good) - off_plane))
-    if conf < 1.0:
-        return None
     if depth:
         if cfg.disparity_px is not None:
             limit = cfg.disparity_px * scale
@@ -234,6 +236,22 @@ def match_pair(i: int, j: int, fi: Features, fj: Features, cfg: MatchConfig, ind
     resid = float(np.sqrt(np.mean(np.sum((transforms.apply(h, src[inl]) - dst[inl]) ** 2, axis=1))))
     return PairMatch(i, j, h, src[inl], dst[inl], len(good), n_in, conf, removed, off_plane, resid,
                      dst[first], vectors[first], thresh)
+
+
+def _verified(model: str, src: np.ndarray, dst: np.ndarray, targets: np.ndarray, thresh: float, n_good: int,
+              min_inliers: int, centre) -> Optional[Tuple[np.ndarray, np.ndarray, int, float]]:
+    """(transform, inliers, off-plane count, confidence) of the RANSAC fit of `model` when it verifies
+    the pair: `min_inliers` distinct `targets` (frame i's keypoints) among the inliers, and a confidence
+    of 1 or more (inliers over 8 + 0.3 x the matches not explained as parallax about `centre`)."""
+    h, inl = transforms.fit(model, src, dst, thresh)
+    # as many distinct points of frame i: repeated texture (water, grass) can send many of frame j's
+    # keypoints to one of frame i's, which a transform of scale 0 then fits exactly
+    if h is None or len(np.unique(targets[inl])) < min_inliers:
+        return None
+    off_plane = int((disparity.parallax(h, src, dst, centre, thresh) & ~inl).sum()) if centre is not None else 0
+    # verified on the RANSAC fit, as OpenCV's stitcher; the disparity filter only refines it
+    conf = int(inl.sum()) / (8.0 + 0.3 * (n_good - off_plane))
+    return (h, inl, off_plane, conf) if conf >= 1.0 else None
 
 
 def tightened(p: PairMatch, threshold_px: float, min_inliers: int) -> Optional[PairMatch]:
