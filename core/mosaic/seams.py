@@ -18,6 +18,7 @@ share one frame when one holds both.
 from __future__ import annotations
 
 import math
+from functools import cached_property
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
@@ -57,6 +58,29 @@ class SeamFrame:
     def box(self, shape: Tuple[int, int]) -> Tuple[int, int, int, int]:
         """Window (r0, r1, c0, c1) of the grid of `shape` holding the frame."""
         return _bbox(self, shape)
+
+    @cached_property
+    def _inside(self) -> Tuple[int, int, np.ndarray]:
+        """poly_mask over the frame's own box, drawn once: (top row, left column, mask)."""
+        c0, r0 = np.floor(self.outline.min(0)).astype(int) - 1
+        c1, r1 = np.ceil(self.outline.max(0)).astype(int) + 2
+        return int(r0), int(c0), poly_mask(self.outline, int(r0), int(r1), int(c0), int(c1))
+
+    def cover(self, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+        """Pixels of window [r0, r1) x [c0, c1) inside the frame (one pixel eroded), cut from its mask
+        drawn once over its whole box: the searches ask for many windows of every frame, and a
+        polygon drawn clipped to each window would not give every window the same pixels."""
+        return _cut(*self._inside, r0, r1, c0, c1)
+
+
+def _cut(br: int, bc: int, mask: np.ndarray, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+    """Window [r0, r1) x [c0, c1) of `mask` (top-left at row `br`, column `bc`), False outside it."""
+    out = np.zeros((r1 - r0, c1 - c0), bool)
+    a0, a1 = max(r0, br), min(r1, br + mask.shape[0])
+    b0, b1 = max(c0, bc), min(c1, bc + mask.shape[1])
+    if a0 < a1 and b0 < b1:
+        out[a0 - r0:a1 - r0, b0 - c0:b1 - c0] = mask[a0 - br:a1 - br, b0 - bc:b1 - bc]
+    return out
 
 
 @dataclass(frozen=True)
@@ -196,7 +220,7 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
             return win, None
         # only the pair's cells (and the smoothing's reach) are compared: the rest of the window cannot count
         win, crop = _shrink(pair, win, ks // 2 + 1)
-        cov = poly_mask(frames[i].outline, *win) & poly_mask(frames[j].outline, *win) & pair[crop]
+        cov = frames[i].cover(*win) & frames[j].cover(*win) & pair[crop]
         if cov.sum() < 16:
             return win, None
         out = _disagree(sample(i, *win), sample(j, *win), cov, ks, o)
@@ -259,7 +283,7 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
         if not len(ks):
             continue
         rr, cc = np.nonzero(blob)
-        covers = {k: poly_mask(frames[k].outline, r0, r1, c0, c1) for k in ks}
+        covers = {k: frames[k].cover(r0, r1, c0, c1) for k in ks}
         share = {k: covers[k][blob].mean() for k in ks}
         near = sorted((int(k) for k in ks),
                       key=lambda k: np.hypot(cc + c0 - nadirs[k][0], rr + r0 - nadirs[k][1]).mean())
@@ -337,7 +361,7 @@ def _share_clashing(frames: Sequence[SeamFrame], labels: np.ndarray, locks: List
         r0, r1, c0, c1 = lk.win
         e = extent[among]
         among = among[(e[:, 0] <= c0) & (e[:, 1] <= r0) & (e[:, 2] >= c1 - 1) & (e[:, 3] >= r1 - 1)]
-        return np.array([k for k in among if poly_mask(frames[k].outline, *lk.win)[lk.blob].all()], int)
+        return np.array([k for k in among if frames[k].cover(*lk.win)[lk.blob].all()], int)
 
     def distance(lk: _Lock, ks: np.ndarray) -> np.ndarray:
         rr, cc = np.nonzero(lk.blob)
@@ -410,14 +434,14 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
     # the colours are compared only over the object and its lean (plus a frame of 2 pixels)
     (v0, v1, u0, u1), crop = _shrink(big | lean_zone, (v0, v1, u0, u1), 2)
     big, lean_zone = big[crop], lean_zone[crop]
-    cov_k = poly_mask(frames[k].outline, v0, v1, u0, u1)
+    cov_k = frames[k].cover(v0, v1, u0, u1)
     cells = labels[v0:v1, u0:u1]
     others = [j for j in np.unique(cells[cells >= 0]) if j != k]
     ks = _kernel(o.smooth_m, cell_m)
     img_k = sample(k, v0, v1, u0, u1)
     differs = np.zeros_like(cov_k)
     for j in others:
-        cov = cov_k & poly_mask(frames[j].outline, v0, v1, u0, u1)
+        cov = cov_k & frames[j].cover(v0, v1, u0, u1)
         if cov.sum() < 16:
             continue
         differs |= _disagree(img_k, sample(j, v0, v1, u0, u1), cov, ks, o)
@@ -513,7 +537,7 @@ def _refine_pair(labels, locked, frames, i, j, win, band, finder, sample: Sample
     win, crop = _shrink(pair, win, 3)
     r0, r1, c0, c1 = win
     cur, pair = labels[r0:r1, c0:c1], pair[crop]
-    cov_i, cov_j = poly_mask(frames[i].outline, *win), poly_mask(frames[j].outline, *win)
+    cov_i, cov_j = frames[i].cover(*win), frames[j].cover(*win)
     xx, yy = np.arange(c0, c1, dtype=np.float32)[None, :], np.arange(r0, r1, dtype=np.float32)[:, None]
     gap = np.hypot(xx - frames[i].nadir[0], yy - frames[i].nadir[1]) - np.hypot(xx - frames[j].nadir[0],
                                                                                    yy - frames[j].nadir[1])
