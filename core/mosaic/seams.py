@@ -400,8 +400,24 @@ def _holds_lean(fr: SeamFrame, blob: np.ndarray, origin: Tuple[int, int], lean: 
     contours, _ = cv2.findContours(blob.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     pts = np.concatenate([c.reshape(-1, 2) for c in contours]).astype(np.float64) + [origin[1], origin[0]]
     swept = fr.nadir + (pts - fr.nadir) / (1.0 - lean)
-    outline = fr.outline.astype(np.float32).reshape(-1, 1, 2)
-    return all(cv2.pointPolygonTest(outline, (float(x), float(y)), True) >= 1.0 for x, y in swept)
+    return bool(np.all(_inside_by(fr.outline.astype(np.float32).astype(np.float64), swept, 1.0)))
+
+
+def _inside_by(outline: np.ndarray, pts: np.ndarray, margin: float) -> np.ndarray:
+    """Whether each point lies inside the polygon at least `margin` from its border (cv2.pointPolygonTest's
+    signed distance >= margin), for all points at once: inside by the crossing rule, and every edge
+    at least `margin` away."""
+    a, b = outline, np.roll(outline, -1, axis=0)
+    x, y = pts[:, None, 0], pts[:, None, 1]
+    up = (a[None, :, 1] <= y) != (b[None, :, 1] <= y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = a[None, :, 0] + (y - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (b[None, :, 1] - a[None, :, 1])
+    inside = (up & (x < cross)).sum(1) % 2 == 1
+    d = b - a
+    t = np.clip(((x - a[None, :, 0]) * d[None, :, 0] + (y - a[None, :, 1]) * d[None, :, 1])
+                / np.maximum((d * d).sum(1), 1e-12)[None], 0.0, 1.0)
+    near = np.hypot(x - a[None, :, 0] - t * d[None, :, 0], y - a[None, :, 1] - t * d[None, :, 1]).min(1)
+    return inside & (near >= margin)
 
 
 def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.ndarray,
@@ -445,11 +461,10 @@ def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.
         if cov.sum() < 16:
             continue
         differs |= _disagree(img_k, sample(j, v0, v1, u0, u1), cov, ks, o)
-    from scipy import ndimage
-
-    cand = big | (differs & lean_zone)
-    lab, _ = ndimage.label(cand)
-    view = np.isin(lab, np.unique(lab[big]))
+    n, lab = cv2.connectedComponents((big | (differs & lean_zone)).astype(np.uint8), connectivity=4)
+    keep = np.zeros(n, bool)
+    keep[lab[big]] = True
+    view = keep[lab]
     view = _fill_holes(cv2.morphologyEx(view.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((ks, ks), np.uint8))) & cov_k
     edge = cv2.erode(cov_k.astype(np.uint8), np.ones((3, 3), np.uint8)) == 0
     return (v0, v1, u0, u1), view, not bool((view & edge).any())
@@ -492,14 +507,27 @@ def _objects(raised: np.ndarray, o: SeamOptions, cell_m: float, margin_px: int):
 
     core_px, ks = _px(o.core_m, cell_m), _kernel(o.smooth_m, cell_m)
     closed = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((ks, ks), np.uint8))
-    filled = _fill_holes(closed)
-    dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
-    cores, n = ndimage.label(dist > core_px)
-    blobs, _ = ndimage.label(filled)
-    _, (ir, ic) = ndimage.distance_transform_edt(cores == 0, return_indices=True)
-    # each pixel to the nearest core of its own blob; a blob without a core stays whole
-    same = blobs[ir, ic] == blobs
-    pieces = np.where(filled, np.where(same, cores[ir, ic], n + blobs), 0)
+    filled = _fill_holes(closed).astype(np.uint8)
+    dist = cv2.distanceTransform(filled, cv2.DIST_L2, 5)
+    # 4-connected components numbered in raster order, as ndimage.label
+    n, cores = cv2.connectedComponents((dist > core_px).astype(np.uint8), connectivity=4)
+    nb, blobs, stats, _ = cv2.connectedComponentsWithStats(filled, connectivity=4)
+    n -= 1
+    # a blob without a core stays whole (piece n + blob), a blob with one core is that core's piece
+    home = np.zeros(n + 1, np.int32)
+    home[cores[cores > 0]] = blobs[cores > 0]
+    lut = n + np.arange(nb, dtype=np.int32)
+    lut[0] = 0
+    lut[home[1:]] = np.arange(1, n + 1, dtype=np.int32)
+    pieces = lut[blobs]
+    # in a blob with several cores, each pixel goes to the nearest of them (exact distances, over its box)
+    for b in np.nonzero(np.bincount(home[1:], minlength=nb) > 1)[0]:
+        x, y, bw, bh = stats[b, :4]
+        box = np.s_[y:y + bh, x:x + bw]
+        own = np.where(home[cores[box]] == b, cores[box], 0)
+        _, (ir, ic) = ndimage.distance_transform_edt(own == 0, return_indices=True)
+        inside = blobs[box] == b
+        pieces[box][inside] = own[ir, ic][inside]
     h, w = raised.shape
     pad = margin_px + 1
     for c, sl in enumerate(ndimage.find_objects(pieces), start=1):
