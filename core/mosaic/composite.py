@@ -227,7 +227,7 @@ def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, pho
     labels = np.repeat(np.repeat(coarse, step, axis=0), step, axis=1)[:sg.low.rows, :sg.low.cols]
     # the coarse cells lie inside their frames (eroded outlines); the rim they leave goes to the nearest nadir
     rim = labels < 0
-    labels[rim] = nearest_labels(sg.frames, labels.shape, "nadir")[rim]
+    labels[rim] = nearest_labels(sg.frames, labels.shape, "nadir", where=rim)[rim]
     return labels
 
 
@@ -302,11 +302,15 @@ class _SeamLooks:
         sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
         px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,
                        borderMode=cv2.BORDER_REPLICATE)
-        return (r0, c0), np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32)
+        look = np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32)
+        look.flags.writeable = False
+        return (r0, c0), look
 
     def window(self, k: int, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
-        """Frame k's colours (a fresh float32 array) over seam-grid window [r0, r1) x [c0, c1); 0 off its box."""
+        """Frame k's colours (float32, to read only) over seam-grid window [r0, r1) x [c0, c1); 0 off its box."""
         (br, bc), img = self._look(k)
+        if br <= r0 and bc <= c0 and r1 <= br + img.shape[0] and c1 <= bc + img.shape[1]:
+            return img[r0 - br:r1 - br, c0 - bc:c1 - bc]  # read-only: no copy
         out = np.zeros((r1 - r0, c1 - c0, 3), np.float32)
         a0, a1 = max(r0, br), min(r1, br + img.shape[0])
         b0, b1 = max(c0, bc), min(c1, bc + img.shape[1])

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from functools import cached_property
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import cv2
@@ -41,7 +41,8 @@ SEAM_METHODS.add("graphcut", lambda: cv2.detail.GraphCutSeamFinder("COST_COLOR_G
 SEAM_METHODS.add("dp", lambda: cv2.detail.DpSeamFinder("COLOR_GRAD"), _finder_check("DpSeamFinder"),
                  "dynamic programming over the same cost")
 
-# colour, k, r0, r1, c0, c1 -> frame k's colours (float32, h x w x 3) on seam-grid rows/cols [r0, r1) x [c0, c1)
+# k, r0, r1, c0, c1 -> frame k's colours (float32, h x w x 3) on seam-grid rows/cols [r0, r1) x [c0, c1), to read
+# only (it may be a view of the sampler's own copy)
 Sampler = Callable[[int, int, int, int, int], np.ndarray]
 # k, r0, r1, c0, c1 -> frame k's surface height above the local ground (m) over the same window, or None
 Heights = Callable[[int, int, int, int, int], Optional[np.ndarray]]
@@ -129,8 +130,10 @@ def _bbox(fr: SeamFrame, shape: Tuple[int, int]) -> Tuple[int, int, int, int]:
     return int(r0), int(r1), int(c0), int(c1)
 
 
-def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str = "centre") -> np.ndarray:
-    """Owner of every seam-grid pixel: the covering frame whose centre (or nadir) is nearest (-1: none)."""
+def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str = "centre",
+                   where: Optional[np.ndarray] = None) -> np.ndarray:
+    """Owner of every seam-grid pixel: the covering frame whose centre (or nadir) is nearest (-1: none),
+    or only of the pixels `where` is True (the others stay -1; each frame then looks at those alone)."""
     labels = np.full(shape, -1, np.int32)
     best = np.full(shape, np.inf, np.float32)
     for k, fr in enumerate(frames):
@@ -139,6 +142,15 @@ def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str 
             continue
         mask = poly_mask(fr.outline, r0, r1, c0, c1)
         p = fr.centre if by == "centre" else fr.nadir
+        if where is not None:
+            rr, cc = np.nonzero(mask & where[r0:r1, c0:c1])
+            rr += r0
+            cc += c0
+            d = np.square((cc - p[0]).astype(np.float32)) + np.square((rr - p[1]).astype(np.float32))
+            win = d < best[rr, cc]
+            best[rr[win], cc[win]] = d[win]
+            labels[rr[win], cc[win]] = k
+            continue
         yy, xx = np.ogrid[r0:r1, c0:c1]
         d = np.square((xx - p[0]).astype(np.float32)) + np.square((yy - p[1]).astype(np.float32))
         sub_b, sub_l = best[r0:r1, c0:c1], labels[r0:r1, c0:c1]
@@ -259,6 +271,15 @@ class _Lock:
     view_win: Tuple[int, int, int, int]
     view: np.ndarray
     fixed: bool = False
+    _core: Optional[Tuple[int, np.ndarray]] = field(default=None, repr=False, compare=False)
+
+    def core(self, pad: int) -> np.ndarray:
+        """The view shrunk by `pad` pixels (nothing counts beyond its window), kept once found."""
+        if self._core is None or self._core[0] != pad:
+            m = cv2.erode(self.view.astype(np.uint8), np.ones((2 * pad + 1,) * 2, np.uint8),
+                          borderType=cv2.BORDER_CONSTANT, borderValue=0)
+            self._core = (pad, m > 0)
+        return self._core[1]
 
 
 def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.ndarray, o: SeamOptions,
@@ -327,15 +348,10 @@ def _clash(a: _Lock, b: _Lock, pad: int) -> bool:
     c0, c1 = max(a.view_win[2], b.view_win[2]), min(a.view_win[3], b.view_win[3])
     if r1 - r0 <= 2 * pad or c1 - c0 <= 2 * pad:
         return False
-    shrink = np.ones((2 * pad + 1,) * 2, np.uint8)
 
     def inner(lk: _Lock) -> np.ndarray:
-        v0, v1, u0, u1 = lk.view_win
-        # shrunk over a frame of `pad` around the common box, so that the box's edge does not shrink it
-        a0, a1, b0, b1 = max(v0, r0 - pad), min(v1, r1 + pad), max(u0, c0 - pad), min(u1, c1 + pad)
-        m = cv2.erode(lk.view[a0 - v0:a1 - v0, b0 - u0:b1 - u0].astype(np.uint8), shrink,
-                      borderType=cv2.BORDER_CONSTANT, borderValue=0)
-        return m[r0 - a0:r1 - a0, c0 - b0:c1 - b0] > 0
+        v0, _, u0, _ = lk.view_win
+        return lk.core(pad)[r0 - v0:r1 - v0, c0 - u0:c1 - u0]
 
     return bool((inner(a) & inner(b)).any())
 
@@ -400,24 +416,8 @@ def _holds_lean(fr: SeamFrame, blob: np.ndarray, origin: Tuple[int, int], lean: 
     contours, _ = cv2.findContours(blob.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     pts = np.concatenate([c.reshape(-1, 2) for c in contours]).astype(np.float64) + [origin[1], origin[0]]
     swept = fr.nadir + (pts - fr.nadir) / (1.0 - lean)
-    return bool(np.all(_inside_by(fr.outline.astype(np.float32).astype(np.float64), swept, 1.0)))
-
-
-def _inside_by(outline: np.ndarray, pts: np.ndarray, margin: float) -> np.ndarray:
-    """Whether each point lies inside the polygon at least `margin` from its border (cv2.pointPolygonTest's
-    signed distance >= margin), for all points at once: inside by the crossing rule, and every edge
-    at least `margin` away."""
-    a, b = outline, np.roll(outline, -1, axis=0)
-    x, y = pts[:, None, 0], pts[:, None, 1]
-    up = (a[None, :, 1] <= y) != (b[None, :, 1] <= y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cross = a[None, :, 0] + (y - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (b[None, :, 1] - a[None, :, 1])
-    inside = (up & (x < cross)).sum(1) % 2 == 1
-    d = b - a
-    t = np.clip(((x - a[None, :, 0]) * d[None, :, 0] + (y - a[None, :, 1]) * d[None, :, 1])
-                / np.maximum((d * d).sum(1), 1e-12)[None], 0.0, 1.0)
-    near = np.hypot(x - a[None, :, 0] - t * d[None, :, 0], y - a[None, :, 1] - t * d[None, :, 1]).min(1)
-    return inside & (near >= margin)
+    outline = fr.outline.astype(np.float32).reshape(-1, 1, 2)
+    return all(cv2.pointPolygonTest(outline, (float(x), float(y)), True) >= 1.0 for x, y in swept)
 
 
 def _own_view(frames: Sequence[SeamFrame], labels: np.ndarray, k: int, blob: np.ndarray,
@@ -574,7 +574,7 @@ def _refine_pair(labels, locked, frames, i, j, win, band, finder, sample: Sample
         return
     sub, crop = _shrink(free, win, 2)
     cur, free, cov_i, cov_j, gap = cur[crop], free[crop], cov_i[crop], cov_j[crop], gap[crop]
-    img_i, img_j = sample(i, *sub), sample(j, *sub)
+    img_i, img_j = sample(i, *sub).copy(), sample(j, *sub).copy()
     m_i = (((cur == i) | free) & cov_i).astype(np.uint8) * 255
     m_j = (((cur == j) | free) & cov_j).astype(np.uint8) * 255
     # distance from the bisector as a colour step between the two images: the cut prefers the middle
