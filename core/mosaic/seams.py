@@ -253,10 +253,20 @@ def raised_owners(frames: Sequence[SeamFrame], labels: np.ndarray, sample: Sampl
 def _disagree(a: np.ndarray, b: np.ndarray, cov: np.ndarray, ks: int, o: SeamOptions) -> np.ndarray:
     """Where two frames' colours (float32, h x w x 3) clearly differ over `cov`: the difference,
     smoothed over `ks` pixels, above `diff_ratio` times its median there and at least `min_diff`."""
-    d = cv2.GaussianBlur(a - b, (ks, ks), 0)
-    d *= d
-    diff = np.sqrt(d[..., 0] + d[..., 1] + d[..., 2])
-    return cov & (diff > max(o.min_diff, o.diff_ratio * float(np.median(diff[cov]))))
+    d = cv2.GaussianBlur(cv2.subtract(a, b), (ks, ks), 0)
+    diff = cv2.sqrt(cv2.transform(cv2.multiply(d, d), _SUM3))
+    return cov & (diff > max(o.min_diff, o.diff_ratio * _median(diff[cov])))
+
+
+_SUM3 = np.ones((1, 3), np.float32)  # cv2.transform's matrix summing three channels
+
+
+def _median(v: np.ndarray) -> float:
+    """np.median of a 1-d array, with less overhead (one partition, no axis handling)."""
+    m = len(v) // 2
+    if len(v) % 2:
+        return float(np.partition(v, m)[m])
+    return float(np.mean(np.partition(v, [m - 1, m])[m - 1:m + 1]))
 
 
 @dataclass
