@@ -22,6 +22,7 @@ from .gains import GAINS, Overlap, Photometry, estimate_photometry, radius2
 from .seams import (SEAM_METHODS, SeamFrame, SeamOptions, above_ground, nearest_labels, neighbour_pairs, poly_mask,
                     seam_factor)
 from .seams import seam_labels as seam_grid
+from .terrain import HeightField
 from ..io.raster import finish_geotiff
 from ..fileio import atomic_path
 from ..progress import Monitor, as_monitor
@@ -255,12 +256,27 @@ def _search(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: P
         key = (hf.x0, hf.y0, hf.cell, hf.z.shape, hf.z.tobytes())  # frames carry copies of one surface
         with lock:
             if key not in relief:
-                yy, xx = np.mgrid[0:low.rows, 0:low.cols]
-                relief[key] = above_ground(hf).at(low.x0 + (xx + 0.5) * low.gsd,
-                                                  low.y0 - (yy + 0.5) * low.gsd).astype(np.float32)
+                relief[key] = _on_grid(above_ground(hf), low)
         return relief[key][r0:r1, c0:c1]
 
     return seam_grid(sg.frames, (low.rows, low.cols), method, looks.window, heights, options, low.gsd, workers)
+
+
+def _on_grid(hf: HeightField, grid: OutputGrid) -> np.ndarray:
+    """hf.at every cell centre of `grid` (float32): both grids are north-up, so the bilinear
+    interpolation splits into one weight matrix along the rows and one along the columns."""
+
+    def weights(t: np.ndarray, n: int) -> np.ndarray:
+        t = np.clip(t, 0.0, n - 1.0)  # beyond the grid: its edge values, as map_coordinates' "nearest"
+        i0 = np.minimum(np.floor(t).astype(int), max(n - 2, 0))
+        w = np.zeros((len(t), n))
+        w[np.arange(len(t)), i0] = 1.0 - (t - i0)
+        w[np.arange(len(t)), np.minimum(i0 + 1, n - 1)] += t - i0
+        return w
+
+    cols = (grid.x0 + (np.arange(grid.cols) + 0.5) * grid.gsd - hf.x0) / hf.cell - 0.5
+    rows = (hf.y0 - (grid.y0 - (np.arange(grid.rows) + 0.5) * grid.gsd)) / hf.cell - 0.5
+    return (weights(rows, hf.z.shape[0]) @ hf.z @ weights(cols, hf.z.shape[1]).T).astype(np.float32)
 
 
 class _SeamLooks:

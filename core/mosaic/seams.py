@@ -17,6 +17,7 @@ share one frame when one holds both.
 """
 from __future__ import annotations
 
+import itertools
 import math
 from functools import cached_property
 from concurrent.futures import ThreadPoolExecutor
@@ -330,11 +331,15 @@ def _blob_owners(frames: Sequence[SeamFrame], labels: np.ndarray, raised: np.nda
                 pieces.append((rest & covers[other], other))
             locks += [_Lock(win, m, int(k), win, m, fixed=True) for m, k in pieces]
             continue
-        holds = [k for k in full if _holds_lean(frames[k], blob, (r0, c0), o.lean)] or full[:1]
-        lock = _Lock(win, blob, holds[0], win, blob)
-        for k in holds if sample is not None else ():
+        # the frames holding its lean, in order, tested only as far as they are needed
+        holds = (k for k in full if _holds_lean(frames[k], blob, (r0, c0), o.lean))
+        first = next(holds, None)
+        if first is None:
+            first, holds = full[0], iter(())
+        lock = _Lock(win, blob, first, win, blob)
+        for k in itertools.chain([first], holds) if sample is not None else ():
             seen = _own_view(frames, labels, k, blob, win, sample, o, cell_m)
-            if k == holds[0] or seen[2]:
+            if k == first or seen[2]:
                 lock = _Lock(win, blob, k, seen[0], seen[1])
             if seen[2]:
                 break
