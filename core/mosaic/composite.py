@@ -318,7 +318,11 @@ class _SeamLooks:
         sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
         px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,
                        borderMode=cv2.BORDER_REPLICATE)
-        look = np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32)
+        factor = _factor(camera, self.phot, fr.index, mu, mv)
+        if factor.ndim == 1:  # one gain per channel: cv2 scales the channels in one pass, as np.multiply
+            look = cv2.multiply(px.astype(np.float32), tuple(float(g) for g in factor) + (0.0,) * (4 - len(factor)))
+        else:
+            look = np.multiply(px, factor, dtype=np.float32)
         look.flags.writeable = False
         return (r0, c0), look
 
