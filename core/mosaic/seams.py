@@ -156,8 +156,8 @@ def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str 
         d = np.square((xx - p[0]).astype(np.float32)) + np.square((yy - p[1]).astype(np.float32))
         sub_b, sub_l = best[r0:r1, c0:c1], labels[r0:r1, c0:c1]
         win = mask & (d < sub_b)
-        sub_b[win] = d[win]
-        sub_l[win] = k
+        np.copyto(sub_b, d, where=win)  # as sub_b[win] = d[win], without listing the pixels
+        np.copyto(sub_l, k, where=win)
     return labels
 
 
