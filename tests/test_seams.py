@@ -15,8 +15,8 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
-from uavmosaic.core.mosaic.seams import (SeamFrame, _clash, _fill_holes, _holds_lean, _Lock, neighbour_pairs,
-                                         pair_windows)
+from uavmosaic.core.mosaic.raised import _clash, _holds_lean, _Lock
+from uavmosaic.core.mosaic.seamgrid import SeamFrame, fill_holes, neighbour_pairs, pair_windows
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -236,14 +236,14 @@ def test_fill_holes_fills_what_the_border_does_not_reach():
     rng = np.random.default_rng(7)
     for _ in range(100):
         mask = rng.random((rng.integers(1, 30), rng.integers(1, 30))) < rng.random()
-        assert np.array_equal(_fill_holes(mask.astype(np.uint8)), ndimage.binary_fill_holes(mask))
+        assert np.array_equal(fill_holes(mask.astype(np.uint8)), ndimage.binary_fill_holes(mask))
     ring = np.zeros((9, 9), np.uint8)
     ring[2:7, 2:7] = 1
     ring[3:6, 3:6] = 0
-    assert _fill_holes(ring)[4, 4]
+    assert fill_holes(ring)[4, 4]
     ring[4, 2] = 0  # the hole opens onto the outside
     ring[4, 1] = 0
-    assert not _fill_holes(ring)[4, 4]
+    assert not fill_holes(ring)[4, 4]
 
 
 def test_pair_windows_are_each_pairs_border_box():
@@ -270,7 +270,7 @@ def test_coarse_search_labels_stay_inside_their_frames(tmp_path):
     from uavmosaic.core.camera.model import Camera
     from uavmosaic.core.mosaic.composite import OutputGrid, PlacedFrame, seam_grid_for, seam_labels
     from uavmosaic.core.mosaic.gains import Photometry
-    from uavmosaic.core.mosaic.seams import SeamOptions, poly_mask
+    from uavmosaic.core.mosaic.seamgrid import SeamOptions, poly_mask
 
     rng = np.random.default_rng(4)
     scene = cv2.GaussianBlur(rng.uniform(0, 255, (700, 900, 3)).astype(np.float32), (0, 0), 3)

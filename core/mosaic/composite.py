@@ -19,8 +19,8 @@ from ..camera.model import Camera
 from .blend import FeatherBlend, MultiBandBlend, bands_for, feather_weight, margin_rows
 from .features import THUMB, decode_factor, read_rgb
 from .gains import GAINS, Overlap, Photometry, estimate_photometry, radius2
-from .seams import (SEAM_METHODS, SeamFrame, SeamOptions, above_ground, nearest_labels, neighbour_pairs, poly_mask,
-                    seam_factor)
+from .seamgrid import SeamFrame, SeamOptions, nearest_labels, neighbour_pairs, poly_mask, seam_factor
+from .seams import SEAM_METHODS, above_ground
 from .seams import seam_labels as seam_grid
 from .terrain import HeightField
 from ..io.raster import finish_geotiff
