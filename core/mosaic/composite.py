@@ -228,7 +228,7 @@ def seam_labels(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, pho
     labels = np.repeat(np.repeat(coarse, step, axis=0), step, axis=1)[:sg.low.rows, :sg.low.cols]
     # the coarse cells lie inside their frames (eroded outlines); the rim they leave goes to the nearest nadir
     rim = labels < 0
-    labels[rim] = nearest_labels(sg.frames, labels.shape, "nadir", where=rim)[rim]
+    labels[rim] = nearest_labels(sg.frames, labels.shape, "nadir")[rim]
     return labels
 
 

@@ -101,10 +101,8 @@ def _bbox(fr: SeamFrame, shape: Tuple[int, int]) -> Tuple[int, int, int, int]:
     return int(r0), int(r1), int(c0), int(c1)
 
 
-def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str = "centre",
-                   where: Optional[np.ndarray] = None) -> np.ndarray:
-    """Owner of every seam-grid pixel: the covering frame whose centre (or nadir) is nearest (-1: none),
-    or only of the pixels `where` is True (the others stay -1; each frame then looks at those alone)."""
+def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str = "centre") -> np.ndarray:
+    """Owner of every seam-grid pixel: the covering frame whose centre (or nadir) is nearest (-1: none)."""
     labels = np.full(shape, -1, np.int32)
     best = np.full(shape, np.inf, np.float32)
     for k, fr in enumerate(frames):
@@ -113,15 +111,6 @@ def nearest_labels(frames: Sequence[SeamFrame], shape: Tuple[int, int], by: str 
             continue
         mask = poly_mask(fr.outline, r0, r1, c0, c1)
         p = fr.centre if by == "centre" else fr.nadir
-        if where is not None:
-            rr, cc = np.nonzero(mask & where[r0:r1, c0:c1])
-            rr += r0
-            cc += c0
-            d = np.square((cc - p[0]).astype(np.float32)) + np.square((rr - p[1]).astype(np.float32))
-            win = d < best[rr, cc]
-            best[rr[win], cc[win]] = d[win]
-            labels[rr[win], cc[win]] = k
-            continue
         yy, xx = np.ogrid[r0:r1, c0:c1]
         d = np.square((xx - p[0]).astype(np.float32)) + np.square((yy - p[1]).astype(np.float32))
         sub_b, sub_l = best[r0:r1, c0:c1], labels[r0:r1, c0:c1]
