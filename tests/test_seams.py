@@ -15,8 +15,8 @@ from uavmosaic.core.georef.quality import raster_accuracy
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.gains import Overlap, estimate_photometry
-from uavmosaic.core.mosaic.raised import _clash, _holds_lean, _Lock
-from uavmosaic.core.mosaic.seamgrid import SeamFrame, fill_holes, neighbour_pairs, pair_windows
+from uavmosaic.core.mosaic.raised import _clash, _holds_lean, _Lock, _median, _objects
+from uavmosaic.core.mosaic.seamgrid import SeamFrame, SeamOptions, fill_holes, neighbour_pairs, pair_windows, poly_mask
 from uavmosaic.core.simulation.evaluate import (building_appearance, photometric_unevenness, seam_colour_difference,
                                                seam_crossing)
 
@@ -192,6 +192,62 @@ def test_locks_clash_only_beyond_their_margins():
     assert not _clash(lock(0, 1), lock(12, 1), 3)  # one owner: no seam between them
 
 
+def test_frame_cover_gives_every_window_the_same_pixels():
+    """A frame's coverage cut for any window is its one mask over its whole box (poly_mask eroded once),
+    False beyond it; a polygon drawn clipped to each window would not give overlapping windows the
+    same pixels. Off the box's edge the cut still matches."""
+    rng = np.random.default_rng(3)
+    outline = np.array([[12.3, 7.8], [91.6, 15.2], [84.1, 70.4], [5.2, 61.9]])
+    fr = SeamFrame(outline, outline.mean(0), outline.mean(0))
+    whole = poly_mask(outline, -5, 90, -5, 110)
+    for _ in range(50):
+        r0, c0 = rng.integers(-5, 70, 2)
+        r1, c1 = r0 + rng.integers(1, 20), c0 + rng.integers(1, 40)
+        assert np.array_equal(fr.cover(r0, r1, c0, c1), whole[r0 + 5:r1 + 5, c0 + 5:c1 + 5])
+
+
+def test_objects_split_each_blob_among_its_own_cores():
+    """Two 12 m squares joined by a 2 m bridge split into two objects at the bridge; a third square's
+    thin tail reaching toward the first square's core (nearer to it than to its own) stays with its
+    own square: each pixel goes to the nearest core of its own blob."""
+    raised = np.zeros((80, 200), bool)
+    raised[10:34, 10:34] = raised[10:34, 60:84] = True  # 24 px at 0.5 m: 12 m squares
+    raised[20:24, 34:60] = True  # the bridge
+    raised[44:68, 60:84] = True  # the third square, 5 m below the second
+    raised[39:44, 40:42] = raised[38:40, 30:42] = True  # its tail, bent back under the first square
+    raised[40:44, 60:62] = raised[39:41, 40:62] = True
+    parts = [(part, win) for part, win in _objects(raised, SeamOptions(), 0.5, 3)]
+
+    def owner(r, c):
+        return [n for n, (part, (r0, r1, c0, c1)) in enumerate(parts)
+                if r0 <= r < r1 and c0 <= c < c1 and part[r - r0, c - c0]]
+
+    assert len(parts) == 3
+    assert owner(20, 20) != owner(20, 70)  # split at the bridge
+    assert owner(38, 31) == owner(56, 72)  # the tail's tip, 4 m from the first square, with its own square
+
+
+def test_on_grid_heights_match_bilinear_at():
+    """The height above ground put on the search grid by two weight matrices equals HeightField.at
+    at every cell centre, inside the height grid and beyond its edge."""
+    from uavmosaic.core.mosaic.composite import OutputGrid, _on_grid
+    from uavmosaic.core.mosaic.terrain import HeightField
+
+    rng = np.random.default_rng(5)
+    hf = HeightField(0.0, 100.0, 7.0, rng.normal(size=(5, 4)))
+    grid = OutputGrid(-20.0, 120.0, 1.3, 60, 110)
+    yy, xx = np.mgrid[0:grid.rows, 0:grid.cols]
+    at = hf.at(grid.x0 + (xx + 0.5) * grid.gsd, grid.y0 - (yy + 0.5) * grid.gsd)
+    assert np.abs(_on_grid(hf, grid) - at).max() < 1e-5
+
+
+def test_median_is_numpys():
+    rng = np.random.default_rng(6)
+    for n in (1, 2, 3, 10, 11, 1000):
+        v = rng.normal(size=n).astype(np.float32)
+        assert _median(v) == pytest.approx(float(np.median(v)), abs=1e-6)
+
+
 def test_channel_gains_even_out_the_mosaic(runs):
     """Per-channel gains and the lens falloff take exposure and vignetting out of the written mosaic
     (measured 9.2 -> 6.4 % unevenness)."""
@@ -270,7 +326,6 @@ def test_coarse_search_labels_stay_inside_their_frames(tmp_path):
     from uavmosaic.core.camera.model import Camera
     from uavmosaic.core.mosaic.composite import OutputGrid, PlacedFrame, seam_grid_for, seam_labels
     from uavmosaic.core.mosaic.gains import Photometry
-    from uavmosaic.core.mosaic.seamgrid import SeamOptions, poly_mask
 
     rng = np.random.default_rng(4)
     scene = cv2.GaussianBlur(rng.uniform(0, 255, (700, 900, 3)).astype(np.float32), (0, 0), 3)
