@@ -19,9 +19,10 @@ from ..camera.model import Camera
 from .blend import FeatherBlend, MultiBandBlend, bands_for, feather_weight, margin_rows
 from .features import THUMB, decode_factor, read_rgb
 from .gains import GAINS, Overlap, Photometry, estimate_photometry, radius2
-from .seams import (SEAM_METHODS, SeamFrame, SeamOptions, above_ground, nearest_labels, neighbour_pairs, poly_mask,
-                    seam_factor)
+from .seamgrid import SeamFrame, SeamOptions, nearest_labels, neighbour_pairs, poly_mask, seam_factor
+from .seams import SEAM_METHODS, above_ground
 from .seams import seam_labels as seam_grid
+from .terrain import HeightField
 from ..io.raster import finish_geotiff
 from ..fileio import atomic_path
 from ..progress import Monitor, as_monitor
@@ -255,12 +256,27 @@ def _search(frames: Sequence[PlacedFrame], camera: Camera, sg: SeamGrid, phot: P
         key = (hf.x0, hf.y0, hf.cell, hf.z.shape, hf.z.tobytes())  # frames carry copies of one surface
         with lock:
             if key not in relief:
-                yy, xx = np.mgrid[0:low.rows, 0:low.cols]
-                relief[key] = above_ground(hf).at(low.x0 + (xx + 0.5) * low.gsd,
-                                                  low.y0 - (yy + 0.5) * low.gsd).astype(np.float32)
+                relief[key] = _on_grid(above_ground(hf), low)
         return relief[key][r0:r1, c0:c1]
 
     return seam_grid(sg.frames, (low.rows, low.cols), method, looks.window, heights, options, low.gsd, workers)
+
+
+def _on_grid(hf: HeightField, grid: OutputGrid) -> np.ndarray:
+    """hf.at every cell centre of `grid` (float32): both grids are north-up, so the bilinear
+    interpolation splits into one weight matrix along the rows and one along the columns."""
+
+    def weights(t: np.ndarray, n: int) -> np.ndarray:
+        t = np.clip(t, 0.0, n - 1.0)  # beyond the grid: its edge values, as map_coordinates' "nearest"
+        i0 = np.minimum(np.floor(t).astype(int), max(n - 2, 0))
+        w = np.zeros((len(t), n))
+        w[np.arange(len(t)), i0] = 1.0 - (t - i0)
+        w[np.arange(len(t)), np.minimum(i0 + 1, n - 1)] += t - i0
+        return w
+
+    cols = (grid.x0 + (np.arange(grid.cols) + 0.5) * grid.gsd - hf.x0) / hf.cell - 0.5
+    rows = (hf.y0 - (grid.y0 - (np.arange(grid.rows) + 0.5) * grid.gsd)) / hf.cell - 0.5
+    return (weights(rows, hf.z.shape[0]) @ hf.z @ weights(cols, hf.z.shape[1]).T).astype(np.float32)
 
 
 class _SeamLooks:
@@ -302,11 +318,19 @@ class _SeamLooks:
         sx, sy = img.shape[1] / camera.width, img.shape[0] / camera.height
         px = cv2.remap(img, (mu + 0.5) * sx - 0.5, (mv + 0.5) * sy - 0.5, cv2.INTER_LINEAR,
                        borderMode=cv2.BORDER_REPLICATE)
-        return (r0, c0), np.multiply(px, _factor(camera, self.phot, fr.index, mu, mv), dtype=np.float32)
+        factor = _factor(camera, self.phot, fr.index, mu, mv)
+        if factor.ndim == 1:  # one gain per channel: cv2 scales the channels in one pass, as np.multiply
+            look = cv2.multiply(px.astype(np.float32), tuple(float(g) for g in factor) + (0.0,) * (4 - len(factor)))
+        else:
+            look = np.multiply(px, factor, dtype=np.float32)
+        look.flags.writeable = False
+        return (r0, c0), look
 
     def window(self, k: int, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
-        """Frame k's colours (a fresh float32 array) over seam-grid window [r0, r1) x [c0, c1); 0 off its box."""
+        """Frame k's colours (float32, to read only) over seam-grid window [r0, r1) x [c0, c1); 0 off its box."""
         (br, bc), img = self._look(k)
+        if br <= r0 and bc <= c0 and r1 <= br + img.shape[0] and c1 <= bc + img.shape[1]:
+            return img[r0 - br:r1 - br, c0 - bc:c1 - bc]  # read-only: no copy
         out = np.zeros((r1 - r0, c1 - c0, 3), np.float32)
         a0, a1 = max(r0, br), min(r1, br + img.shape[0])
         b0, b1 = max(c0, bc), min(c1, bc + img.shape[1])
