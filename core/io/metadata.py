@@ -19,6 +19,9 @@ log = logging.getLogger(__name__)
 
 XMP_HEADER = b"http://ns.adobe.com/xap/1.0/\x00"
 DJI_NS = "http://www.dji.com/drone-dji/1.0/"
+# the camera attitude other vendors write (as ODM reads them): Camera:Yaw/Pitch/Roll of Pix4D's namespace
+# (MicaSense, Sentera) or senseFly's, pitch 0 at nadir, and Sentera's Camera:AboveGroundAltitude
+CAMERA_NS = ("http://pix4d.com/camera/1.0/", "http://ns.sensefly.com/Camera/1.0/")
 IFD_EXIF = 0x8769
 IFD_GPS = 0x8825
 TAG = {name: code for code, name in ExifTags.TAGS.items()}
@@ -96,7 +99,8 @@ def _xmp_bytes(img: Image.Image) -> Optional[bytes]:
 
 
 def parse_xmp(packet: bytes) -> Dict[str, str]:
-    """Flatten an XMP packet to {localname: text} (attributes and simple elements alike)."""
+    """Flatten an XMP packet to {localname: text} (attributes and simple elements alike), each also
+    under "{namespace}localname", where the local name alone is ambiguous (Camera:Pitch, DLS:Pitch)."""
     text = packet.strip(b"\x00").decode("utf-8", errors="replace")
     start = text.find("<x:xmpmeta")
     if start < 0:
@@ -113,9 +117,9 @@ def parse_xmp(packet: bytes) -> Dict[str, str]:
     out: Dict[str, str] = {}
     for el in root.iter():
         for key, val in el.attrib.items():
-            out[key.rsplit("}", 1)[-1]] = val
+            out[key.rsplit("}", 1)[-1]] = out[key] = val
         if el.text and el.text.strip() and len(el) == 0:
-            out[el.tag.rsplit("}", 1)[-1]] = el.text.strip()
+            out[el.tag.rsplit("}", 1)[-1]] = out[el.tag] = el.text.strip()
     return out
 
 
@@ -129,8 +133,25 @@ def _xmp_float(xmp: Dict[str, str], *names: str) -> Optional[float]:
     return None
 
 
+def _camera_xmp(xmp: Dict[str, str], name: str) -> Optional[float]:
+    return _xmp_float(xmp, *(f"{{{ns}}}{name}" for ns in CAMERA_NS))
+
+
+def _attitude(xmp: Dict[str, str], make: Optional[str]) -> tuple:
+    """(gimbal pitch, roll, yaw) in DJI's convention (pitch -90 at nadir): DJI's Gimbal*Degree, else
+    the Camera:Pitch/Roll/Yaw of other vendors (pitch 0 at nadir; senseFly's roll of the other sign)."""
+    pitch, roll, yaw = (_xmp_float(xmp, f"Gimbal{n}Degree") for n in ("Pitch", "Roll", "Yaw"))
+    c_pitch, c_roll, c_yaw = (_camera_xmp(xmp, n) for n in ("Pitch", "Roll", "Yaw"))
+    if pitch is None and c_pitch is not None:
+        pitch = c_pitch - 90.0
+    if roll is None and c_roll is not None:
+        roll = -c_roll if (make or "").lower() == "sensefly" else c_roll
+    return pitch, roll, yaw if yaw is not None else c_yaw
+
+
 def read_photo_meta(path: str | Path) -> PhotoMeta:
-    """Read size, EXIF GPS/focal/time and DJI XMP fields of one photo."""
+    """Read size, EXIF GPS/focal/time and the XMP altitude and attitude (DJI's, or the Camera
+    namespace of MicaSense, Sentera, Pix4D and senseFly) of one photo."""
     path = Path(path)
     try:
         with Image.open(path) as img:
@@ -158,17 +179,20 @@ def read_photo_meta(path: str | Path) -> PhotoMeta:
     if time is not None and subsec.isdigit():
         time += _dt.timedelta(seconds=float("0." + subsec))
     f35 = sub.get(TAG["FocalLengthIn35mmFilm"])
+    make = (str(exif.get(TAG["Make"])).strip("\x00 ") or None) if exif and exif.get(TAG["Make"]) else None
+    pitch, roll, yaw = _attitude(xmp, make)
+    relative = _xmp_float(xmp, "RelativeAltitude")
     return PhotoMeta(
         path=str(path), width=width, height=height, lat=lat, lon=lon, gps_alt=alt,
-        relative_alt=_xmp_float(xmp, "RelativeAltitude"),
+        relative_alt=relative if relative is not None else _camera_xmp(xmp, "AboveGroundAltitude"),
         focal_mm=_ratio(sub.get(TAG["FocalLength"])),
         focal_35mm=_ratio(f35) if f35 else None,
-        make=(str(exif.get(TAG["Make"])).strip("\x00 ") or None) if exif and exif.get(TAG["Make"]) else None,
+        make=make,
         model=(str(exif.get(TAG["Model"])).strip("\x00 ") or None) if exif and exif.get(TAG["Model"]) else None,
         time=time,
-        gimbal_pitch=_xmp_float(xmp, "GimbalPitchDegree"),
-        gimbal_yaw=_xmp_float(xmp, "GimbalYawDegree"),
-        gimbal_roll=_xmp_float(xmp, "GimbalRollDegree"),
+        gimbal_pitch=pitch,
+        gimbal_yaw=yaw,
+        gimbal_roll=roll,
         flight_yaw=_xmp_float(xmp, "FlightYawDegree"),
         rtk_std_lat=_xmp_float(xmp, "RtkStdLat"),
         rtk_std_lon=_xmp_float(xmp, "RtkStdLon"),
