@@ -134,6 +134,7 @@ def _xmp_float(xmp: Dict[str, str], *names: str) -> Optional[float]:
 
 
 def _camera_xmp(xmp: Dict[str, str], name: str) -> Optional[float]:
+    """The Camera:`name` value of a vendor's CAMERA_NS namespace, None without one."""
     return _xmp_float(xmp, *(f"{{{ns}}}{name}" for ns in CAMERA_NS))
 
 
