@@ -1,5 +1,7 @@
 """The pose bundle's analytic Jacobian against central differences of its own residuals, and the
-symmetric sparse solve against a dense one."""
+symmetric sparse solve against a dense one; the lens model selection's rule."""
+
+from dataclasses import replace
 
 import numpy as np
 from scipy import sparse
@@ -105,3 +107,15 @@ def test_normal_equations_summed_by_chunks_are_the_whole_jacobians(monkeypatch):
         N, g = bundle._normal_equations(pb, q, None, np.zeros(0), z, zp, None, None)
         assert np.allclose(N.toarray(), J.T @ J, rtol=1e-12, atol=1e-12 * np.abs(J.T @ J).max())
         assert np.allclose(g, -(J.T @ r), rtol=1e-12, atol=1e-12 * np.abs(J.T @ r).max())
+
+
+def test_a_larger_lens_model_that_moves_the_centre_is_not_kept():
+    """k3, p1, p2 are kept when they cut the robust cost by 5 % and leave the principal point within
+    its prior (2 % of the width) of the base solve; tangential terms of 1-2 % with the centre 76 px
+    away (a 16-photo flight at 200 m, placed 12 % small) are a trade of the two, not a lens."""
+    base = replace(Camera.from_hfov(960, 540, 72.0), cx=482.4, cy=271.6, k1=-0.167, k2=0.023)
+    near = replace(base, cx=480.0, cy=270.1, k3=0.01, p1=-6e-4, p2=1e-4)
+    traded = replace(base, cx=406.3, cy=330.0, p1=-0.0115, p2=0.0165)
+    assert bundle.keeps_extension(base, near, 4106.0, 3888.0, 0.02)
+    assert not bundle.keeps_extension(base, traded, 4106.0, 3888.0, 0.02)
+    assert not bundle.keeps_extension(base, near, 4106.0, 3950.0, 0.02)  # under 5 % less: noise fitted

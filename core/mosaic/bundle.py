@@ -475,6 +475,16 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     return np.sqrt(np.abs(np.diag(cov[n - n_theta:])))
 
 
+def keeps_extension(base: Camera, wider: Camera, cost: float, cost_wider: float, centre_sigma: float) -> bool:
+    """Whether the larger lens model (k3, p1, p2) is kept: it must cut the robust cost by EXTEND_GAIN
+    and leave the principal point within its prior (`centre_sigma` of the width) of the base solve.
+    Tangential terms and a shifted centre bend a frame alike; a larger model that moves the centre
+    further is trading the two, not measuring a lens (16 photos at 200 m: p1 -0.012, p2 0.017, the
+    centre 76 px off and the survey placed 12 % small, 16.1 m absolute error; 8.7 m with the base)."""
+    moved = math.hypot(wider.cx - base.cx, wider.cy - base.cy)
+    return cost_wider < EXTEND_GAIN * cost and moved <= centre_sigma * base.width
+
+
 def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations: int) -> Tuple[_PoseProblem, _State, Calibration]:
     """Solve the camera with the poses; keep it only if it lowers the robust cost clearly and is
     well determined, then try k3, p1, p2 and keep them if they cut the cost by EXTEND_GAIN. Falls
@@ -522,7 +532,8 @@ def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations
                                 pb.robust_scale)
         log.debug("lens model selection: robust cost %.1f (%s) vs %.1f (%s)", cost1, "+".join(lens.free),
                   cost_ext, "+".join(ext.free))
-        if np.all(np.isfinite(est.theta)) and cost_ext < EXTEND_GAIN * cost1:
+        if np.all(np.isfinite(est.theta)) and keeps_extension(lens.camera(state.theta), ext.camera(est.theta),
+                                                              cost1, cost_ext, lens.centre_sigma):
             model, theta, chosen, cost, lens = ext.free, est.theta, est, cost_ext, ext
             sig = _theta_sigmas(est, len(est.theta))
     camera = lens.camera(theta)
