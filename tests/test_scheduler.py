@@ -112,6 +112,44 @@ def test_tiles_plan_covers_the_grid_once_in_even_blocks(tmp_path):
     assert max(widths) < 2048 and min(widths) > 512  # not a 2048 px tile and a 202 px sliver
 
 
+def test_cluster_chunks_cover_the_items_in_order_big_first():
+    from uavmosaic.core.mosaic.cluster import MAX_CHUNK, chunk_sizes
+
+    assert chunk_sizes(0, 2) == [] and chunk_sizes(1, 2) == [1] and chunk_sizes(3, 8) == [1, 1, 1]
+    for n, workers in ((203, 2), (10, 2), (1000, 3), (7, 1)):
+        sizes = chunk_sizes(n, workers)
+        assert sum(sizes) == n and sizes == sorted(sizes, reverse=True) and max(sizes) <= MAX_CHUNK
+        assert sizes[-1] <= 2
+    assert len(chunk_sizes(203, 2)) < 30
+
+
+def test_chunked_tasks_resolve_held_results_and_shared_objects():
+    """A chunk's items may hold results of other chunks (Held) and shared objects: each item's task
+    sees the values, in order; as_done and gather give the same."""
+    from uavmosaic.core.mosaic.cluster import Scheduler, open_mapper
+
+    with open_mapper(Scheduler("local", 2)) as mapper:
+        held, lights = mapper.map_held(_square, list(range(40)), _negate)
+        assert lights == [-k * k for k in range(40)] and mapper.gather(held[5:7]) == [25, 36]
+        shared = mapper.share(1000)
+        out = mapper.map(_total, [(k, [held[k], held[39 - k]], shared) for k in range(40)])
+        assert out == [k + k * k + (39 - k) ** 2 + 1000 for k in range(40)]
+        assert sorted(mapper.as_done(_square, [3, 4])) == [(0, 9), (1, 16)]
+
+
+def _square(x):
+    return x * x
+
+
+def _negate(x):
+    return -x
+
+
+def _total(job):
+    k, (a, b), shared = job
+    return k + a + b + shared
+
+
 def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
     """On a cluster the client holds light copies (thumbnail and sharpness: no keypoints or descriptors)
     and futures; matching on the futures verifies the in-process pairs."""
@@ -129,7 +167,8 @@ def test_features_stay_on_the_workers_and_match_as_in_process(flight, tmp_path):
         assert usable2 == usable
         assert all(f.descriptors is None and not len(f.points) and np.array_equal(f.thumbnail, r.thumbnail)
                    and f.sharpness == r.sharpness for f, r in zip(feats, ref))  # only what the gains need
-        assert {type(h).__name__ for h in held} == {"Future"}
+        assert {type(h).__name__ for h in held} == {"Held"}
+        assert len({h.chunk.key for h in held}) < len(held)  # fewer tasks than frames
         pairs = pipeline.match_frames(cfg, frames, held, usable2, cam, Monitor(), mapper)
         full = mapper.gather(held)
     assert all(np.array_equal(f.descriptors, r.descriptors) for f, r in zip(full, ref))

@@ -4,7 +4,9 @@ A SCHEDULER text picks it: "" = a thread pool here; "local:N" = a LocalCluster o
 processes started and stopped by the run; "tcp://host:port" = a running dask scheduler. Both give a
 Mapper whose `map(fn, items, monitor)` returns [fn(x) for x in items] in order (`as_done` yields
 them as they complete, `map_held` leaves them where they were computed and returns light copies),
-reports progress and honours cancellation between results. dask is imported only when a cluster is asked for."""
+reports progress and honours cancellation between results. On a cluster the items go as chunks, a
+task each (dask's scheduler costs milliseconds of CPU a task). dask is imported only when a cluster
+is asked for."""
 from __future__ import annotations
 
 import contextlib
@@ -16,6 +18,7 @@ import os
 import re
 import sys
 import time
+import uuid
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +51,11 @@ TRIM_THRESHOLD_BYTES = 2 * MMAP_THRESHOLD_BYTES
 # (about 5 s of CPU in a 200-photo run of 55 s, a tenth of its work)
 QUIET = {"distributed.worker.profile.enabled": False, "distributed.admin.system-monitor.interval": "5s",
          "distributed.worker.memory.monitor-interval": "1s", "distributed.admin.tick.interval": "1s"}
+# items per cluster task: each chunk is 1/(CHUNK_SHARE x workers) of the items not yet chunked, so the
+# first are big (few tasks: dask's scheduler costs about 3 ms of client CPU a task) and the last small
+# (no worker idles while another finishes a big one); at most MAX_CHUNK items (progress, cancellation)
+CHUNK_SHARE = 2
+MAX_CHUNK = 32
 _REMOTE = re.compile(r"^(tcp|tls)://[^\s:/]+:(\d+)$")
 
 
@@ -146,10 +154,46 @@ def tune_allocator() -> bool:
         bool(libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES))
 
 
-def _on_worker(fn: Callable, *args: Any) -> Any:
-    """fn(*args) as a cluster task: the worker's allocator tuned first (tune_allocator)."""
+def chunk_sizes(n: int, workers: int) -> List[int]:
+    """How many of `n` items each cluster task runs, in order: guided (see CHUNK_SHARE), sum n."""
+    sizes: List[int] = []
+    left = n
+    while left > 0:
+        sizes.append(min(left, MAX_CHUNK, max(1, -(-left // (CHUNK_SHARE * max(1, workers))))))
+        left -= sizes[-1]
+    return sizes
+
+
+@dataclass(frozen=True)
+class Held:
+    """A result left on the cluster: item `k` of the list its chunk's task (a future) returned."""
+
+    chunk: Any
+    k: int
+
+
+@dataclass(frozen=True)
+class _Ref:
+    """A Held as sent in a task's items: which of the task's chunk arguments holds it, and where."""
+
+    slot: int
+    k: int
+
+
+def _swap(x: Any, fn: Callable) -> Any:
+    """x with fn(h) for each Held or _Ref in it, looked for in x and in the lists and tuples x holds."""
+    if isinstance(x, (Held, _Ref)):
+        return fn(x)
+    if type(x) in (list, tuple):
+        return type(x)(_swap(v, fn) for v in x)
+    return x
+
+
+def _run_chunk(fn: Callable, items: List[Any], *chunks: List[Any]) -> List[Any]:
+    """[fn(x) for x in items] as one cluster task: the worker's allocator tuned first
+    (tune_allocator), each _Ref in the items replaced by its result in `chunks`."""
     tune_allocator()
-    return fn(*args)
+    return [fn(_swap(x, lambda r: chunks[r.slot][r.k])) for x in items]
 
 
 def _in_order(pairs: Iterator[Tuple[int, Any]], n: int) -> List[Any]:
@@ -161,8 +205,8 @@ def _in_order(pairs: Iterator[Tuple[int, Any]], n: int) -> List[Any]:
 
 
 class DaskMapper:
-    """`map` as dask tasks (each retried RETRIES times), results gathered in order; cancellation
-    cancels every task still queued or running."""
+    """`map` as dask tasks over chunks of the items (chunk_sizes; each task retried RETRIES times),
+    results gathered in order; cancellation cancels every task still queued or running."""
 
     distributed = True
 
@@ -182,58 +226,81 @@ class DaskMapper:
         return list(self.client.scatter(list(objs), hash=False)) if objs else []
 
     def gather(self, handles: Sequence[Any]) -> List[Any]:
-        """The objects behind `handles` (futures), brought here."""
-        return list(self.client.gather(list(handles)))
+        """The objects behind `handles` (futures, or Held from map_held), brought here."""
+        futures = {}
+        for h in handles:
+            fut = h.chunk if isinstance(h, Held) else h
+            futures[fut.key] = fut
+        got = dict(zip(futures, self.client.gather(list(futures.values()))))
+        return [got[h.chunk.key][h.k] if isinstance(h, Held) else got[h.key] for h in handles]
 
     def map(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> List[Any]:
         return _in_order(self.as_done(fn, items, monitor), len(items))
 
     def map_held(self, fn: Callable, items: Sequence, light: Callable,
                  monitor: Optional[Monitor] = None) -> Tuple[List[Any], List[Any]]:
-        """(futures, light copies) of [fn(x) for x in items]: the results stay on the workers (later
-        tasks given their futures fetch them worker to worker); only light(result) comes here. A
-        result lost with its worker is recomputed by dask from its task while its future is held."""
-        futures = self._tasks(fn, list(items))
-        lights = self._tasks(light, futures)
+        """(Held handles, light copies) of [fn(x) for x in items]: the results stay on the workers
+        (later tasks given their handles fetch them worker to worker); only light(result) comes here.
+        A result lost with its worker is recomputed by dask from its task while its handle is held."""
+        chunks = self._tasks(fn, list(items))
+        handles = [Held(fut, k) for fut, (_, n) in chunks for k in range(n)]
+        lights = [(self._submit(light, [Held(fut, k) for k in range(n)]), first) for fut, (first, n) in chunks]
         try:
-            return futures, _in_order(self._collect(lights, monitor), len(items))
+            return handles, _in_order(self._collect(lights, len(items), monitor), len(items))
         except BaseException:
-            self.client.cancel(futures)
+            self.client.cancel([fut for fut, _ in chunks])
             raise
 
     def as_done(self, fn: Callable, items: Sequence, monitor: Optional[Monitor] = None) -> Iterator[Tuple[int, Any]]:
-        """(k, fn(items[k])) as each task completes (each retried RETRIES times); cancellation or an
-        error cancels every task still queued or running."""
-        return self._collect(self._tasks(fn, list(items)), monitor)
+        """(k, fn(items[k])) as each chunk's task completes; cancellation or an error cancels every
+        task still queued or running."""
+        chunks = self._tasks(fn, list(items))
+        return self._collect([(fut, first) for fut, (first, _) in chunks], len(items), monitor)
 
-    def _tasks(self, fn: Callable, items: List[Any]) -> List[Any]:
-        """One future of fn(x) per item, each retried RETRIES times, run through _on_worker and named
-        after fn (as the dashboard shows them)."""
-        if not items:
-            return []
+    def _tasks(self, fn: Callable, items: List[Any]) -> List[Tuple[Any, Tuple[int, int]]]:
+        """(future, (first item, item count)) of each chunk's task, in order."""
+        out, first = [], 0
+        for n in chunk_sizes(len(items), self.workers):
+            out.append((self._submit(fn, items[first:first + n]), (first, n)))
+            first += n
+        return out
+
+    def _submit(self, fn: Callable, items: List[Any]) -> Any:
+        """The future of [fn(x) for x in items] (_run_chunk), retried RETRIES times and named after fn
+        (as the dashboard shows it); the chunks of the Held in the items are its arguments."""
+        chunks: dict = {}
+
+        def ref(h: Held) -> _Ref:
+            return _Ref(chunks.setdefault(h.chunk.key, (len(chunks), h.chunk))[0], h.k)
+
+        sent = [_swap(x, ref) for x in items]
         name = getattr(fn, "__name__", "task").strip("_") or "task"
-        return self.client.map(functools.partial(_on_worker, fn), items, key=name, retries=RETRIES, pure=False)
+        return self.client.submit(_run_chunk, fn, sent, *(fut for _, fut in chunks.values()),
+                                  key=f"{name}-{uuid.uuid4().hex}", retries=RETRIES, pure=False)
 
-    def _collect(self, futures: List[Any], monitor: Optional[Monitor]) -> Iterator[Tuple[int, Any]]:
+    def _collect(self, chunks: List[Tuple[Any, int]], total: int, monitor: Optional[Monitor]
+                 ) -> Iterator[Tuple[int, Any]]:
+        """(k, result) of every item of the chunks (future, first item index) as each completes."""
         from distributed import as_completed
 
         mon = as_monitor(monitor)
-        index = {fut.key: k for k, fut in enumerate(futures)}
+        first = {fut.key: k for fut, k in chunks}
         done = 0
         try:
-            ready = as_completed(futures)
+            ready = as_completed([fut for fut, _ in chunks])
             while not ready.is_empty():
                 mon.check()
                 if not ready.has_ready():
                     time.sleep(POLL_S)
                     continue
                 for fut in ready.next_batch(block=False):
-                    yield index[fut.key], fut.result()
-                    done += 1
-                mon.progress(done / max(1, len(futures)))
+                    for k, value in enumerate(fut.result(), first[fut.key]):
+                        yield k, value
+                        done += 1
+                mon.progress(done / max(1, total))
         finally:
-            if done < len(futures):
-                self.client.cancel(futures)
+            if done < total:
+                self.client.cancel([fut for fut, _ in chunks])
 
 
 def package_root() -> Tuple[str, Path]:
