@@ -3,6 +3,7 @@
     python bench/scheduler.py                    # 200 photos of 640x480, in-process vs local:2
     python bench/scheduler.py --photos 60 --size 800 600 --workers 2 3
     python bench/scheduler.py --repeat 2 --flight /tmp/f200   # two interleaved rounds, flight kept
+    python bench/scheduler.py --repeat 3 --flight /tmp/f200 --baseline /work/wt-old   # also an older checkout's local:N
 
 Each run is a fresh interpreter, so the cluster's start and stop are in its wall time. Prints the
 wall time, the CPU time of the run and all its processes (cluster workers included: the measure
@@ -65,6 +66,14 @@ def _timed(code: str, *args: str) -> dict:
     return res
 
 
+def _from_checkout(code: str, checkout: Path) -> str:
+    """`code` importing uavmosaic from `checkout` (linked from a fresh folder put first on sys.path;
+    the cluster's workers get that folder from it)."""
+    link_dir = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-base-"))
+    (link_dir / "uavmosaic").symlink_to(checkout.resolve(), target_is_directory=True)
+    return f"import sys; sys.path.insert(0, {str(link_dir)!r})\n" + code
+
+
 def _simulate(photos: int, size, folder: Path) -> int:
     """A simulated flight of about `photos` photos in `folder`; returns the photo count."""
     lines = max(2, round(math.sqrt(photos / 4)))
@@ -80,12 +89,12 @@ def _report(name: str, res: dict, n: int, load: float, base: dict) -> None:
     stages = "  ".join(f"{k} {v:.1f}" for k, v in res["timings"].items())
     ratio = "" if base is res else (f"  x{res['wall_s'] / base['wall_s']:.2f} of in-process wall, "
                                     f"x{res['cpu_s'] / base['cpu_s']:.2f} of its CPU")
-    print(f"{name:>11}: wall {res['wall_s']:.1f} s (build {res['seconds']:.1f} s), CPU {res['cpu_s']:.1f} s, "
+    print(f"{name:>13}: wall {res['wall_s']:.1f} s (build {res['seconds']:.1f} s), CPU {res['cpu_s']:.1f} s, "
           f"{n / res['wall_s']:.2f} photos/s, placed {res['placed']}, relative error {res['relative_gsd']:.3f} GSD"
-          f"{ratio}\n{'':>13}stages: {stages}  (load average {load:.1f} before the run)")
+          f"{ratio}\n{'':>15}stages: {stages}  (load average {load:.1f} before the run)")
     if base is not res:
         diff = _child(SHIFT, str(res["out"]), str(base["out"]))
-        print(f"{'':>13}vs in-process: shift {diff.get('shift_px', float('nan')):.3f} GSD, origin "
+        print(f"{'':>15}vs in-process: shift {diff.get('shift_px', float('nan')):.3f} GSD, origin "
               f"{diff.get('origin_px', float('nan')):.3f} GSD, identical pixels {diff.get('same_pixels', 0):.4f}")
 
 
@@ -96,21 +105,27 @@ def main() -> None:
     ap.add_argument("--workers", type=int, nargs="+", default=[2], help="N of each local:N to run")
     ap.add_argument("--repeat", type=int, default=1, help="rounds of in-process then each local:N (load varies)")
     ap.add_argument("--flight", help="a simulated flight folder to reuse (made there when absent)")
+    ap.add_argument("--baseline", type=Path, help="another checkout (e.g. a worktree of an older commit) whose "
+                    "local:N run too, in each round, before this one's")
     args = ap.parse_args()
     work = Path(tempfile.mkdtemp(prefix="uavmosaic-bench-sched-"))
     flight = Path(args.flight) if args.flight else work / "flight"
     n = len(list((flight / "images").iterdir())) if (flight / "images").is_dir() else \
         _simulate(args.photos, args.size, flight)
     print(f"{n} photos, {flight}; CPU = user + system seconds of the run's processes (workers included)")
-    runs = [("in-process", "")] + [(f"local:{k}", f"local:{k}") for k in args.workers]
+    runs = [("in-process", "", RUN)]
+    for k in args.workers:
+        if args.baseline:
+            runs.append((f"base local:{k}", f"local:{k}", _from_checkout(RUN, args.baseline)))
+        runs.append((f"local:{k}", f"local:{k}", RUN))
     for round_ in range(args.repeat):
         base = None
-        for name, scheduler in runs:
-            out = work / f"mosaic_{name.replace(':', '')}_{round_}.tif"
+        for name, scheduler, code in runs:
+            out = work / f"mosaic_{name.replace(':', '').replace(' ', '_')}_{round_}.tif"
             load = os.getloadavg()[0]
-            res = _timed(RUN, str(flight), str(out), scheduler)
+            res = _timed(code, str(flight), str(out), scheduler)
             if "error" in res:
-                print(f"{name:>11}: failed: {res['error']}")
+                print(f"{name:>13}: failed: {res['error']}")
                 continue
             res["out"] = out
             base = base or res

@@ -370,15 +370,56 @@ def _environ_kept() -> Iterator[None]:
 
 
 @contextlib.contextmanager
+def _forkserver(env: dict) -> Iterator[dict]:
+    """The dask config that has a LocalCluster's workers forked from one server process, which
+    imported distributed and this core once (measured: about 1.9 s of CPU per spawned worker);
+    the server is started here (an interpreter run by spawn's executable, never this process
+    forked) with the workers' environment (`env` and the nannies' pre-spawn variables, read before
+    numpy and OpenCV are imported), and stopped on exit. {} (spawn, as dask does by default) where
+    there is no forkserver (Windows) or one already runs in this process (its modules and
+    environment are not ours)."""
+    import multiprocessing
+
+    import dask
+    import distributed.utils
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        yield {}
+        return
+    from multiprocessing import forkserver
+
+    server = forkserver._forkserver
+    if server._forkserver_pid is not None:
+        yield {}
+        return
+    # what a worker imports anyway; distributed's own list (pandas, imported here to name it) is
+    # kept from replacing it
+    multiprocessing.get_context("forkserver").set_forkserver_preload(
+        ["distributed", f"{package_root()[0]}.core.mosaic.pipeline"])
+    distributed.utils._forkserver_preload_set = True
+    pre_spawn = {k: os.environ.get(k, str(v)) for k, v in dask.config.get("distributed.nanny.pre-spawn-environ").items()
+                 if v is not None}
+    with _environ_kept():
+        os.environ.update({**pre_spawn, **env})
+        forkserver.ensure_running()
+    try:
+        yield {"distributed.worker.multiprocessing-method": "forkserver"}
+    finally:
+        server._stop()
+
+
+@contextlib.contextmanager
 def _local_client(n: int) -> Iterator[Any]:
     distributed = _import_distributed()
     import dask
 
     _, folder = package_root()
     path = os.pathsep.join([str(folder)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
-    with _environ_kept(), _spawn_executable(worker_python()), dask.config.set(QUIET), \
+    env = {"PYTHONPATH": path, **WORKER_ENV}
+    with _environ_kept(), _spawn_executable(worker_python()), _forkserver(env) as method, \
+            dask.config.set({**QUIET, **method}), \
             distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                     env={"PYTHONPATH": path, **WORKER_ENV}, silence_logs=logging.ERROR) as cluster, \
+                                     env=env, silence_logs=logging.ERROR) as cluster, \
             distributed.Client(cluster) as client:
         log.info("dask LocalCluster of %d worker processes (%s) at %s", n, worker_python(), cluster.scheduler_address)
         yield client
