@@ -7,7 +7,7 @@ import numpy as np
 from scipy import sparse
 
 from uavmosaic.core.camera.model import Camera
-from uavmosaic.core.mosaic import bundle
+from uavmosaic.core.mosaic import bundle, intrinsics
 from uavmosaic.core.mosaic.placement import rotation_partials, rotations, sparse_solve
 
 
@@ -116,6 +116,6 @@ def test_a_larger_lens_model_that_moves_the_centre_is_not_kept():
     base = replace(Camera.from_hfov(960, 540, 72.0), cx=482.4, cy=271.6, k1=-0.167, k2=0.023)
     near = replace(base, cx=480.0, cy=270.1, k3=0.01, p1=-6e-4, p2=1e-4)
     traded = replace(base, cx=406.3, cy=330.0, p1=-0.0115, p2=0.0165)
-    assert bundle.keeps_extension(base, near, 4106.0, 3888.0, 0.02)
-    assert not bundle.keeps_extension(base, traded, 4106.0, 3888.0, 0.02)
-    assert not bundle.keeps_extension(base, near, 4106.0, 3950.0, 0.02)  # under 5 % less: noise fitted
+    assert intrinsics.keeps_extension(base, near, 4106.0, 3888.0, 0.02)
+    assert not intrinsics.keeps_extension(base, traded, 4106.0, 3888.0, 0.02)
+    assert not intrinsics.keeps_extension(base, near, 4106.0, 3950.0, 0.02)  # under 5 % less: noise fitted

@@ -19,7 +19,7 @@ from scipy import sparse
 
 from ..camera.model import Camera
 from . import terrain
-from .intrinsics import LensModel, rays
+from .intrinsics import LensModel, keeps_extension, rays
 from .matching import PairMatch
 from .placement import (MATCH_CHUNK, Placement, Prior, jacobian_rows, local_scale_heading, normal_sum, pair_rms,
                         pair_samples, pose_homography, rotation_partials, rotations, sparse_solve)
@@ -30,8 +30,6 @@ log = logging.getLogger(__name__)
 OUTLIER_REL = 0.006 * math.sqrt(2.0)  # OpenSfM's bundle outlier threshold (0.006 of the image size), for 2 rays
 LM_DAMPING = 1e-6  # relative to the normal matrix's diagonal: a Gauss-Newton step while the cost falls
 ACCEPT_GAIN = 0.9  # a solved lens must cut the robust cost by 10 %: less is noise fitted, not a lens
-EXTEND_GAIN = 0.95  # k3, p1, p2 are kept only when they cut the robust cost by 5 %: the matches'
-# errors are correlated within a pair, so an information criterion over all samples overfits
 HeightPriors = Dict[int, Tuple[float, float]]  # frame -> (camera height above the datum, sigma), metres
 TiltPriors = Dict[int, Tuple[float, float, float]]  # frame -> (pitch, roll off nadir, sigma), degrees
 
@@ -473,16 +471,6 @@ def _theta_sigmas(state: _State, n_theta: int) -> np.ndarray:
     E[n - n_theta + np.arange(n_theta), np.arange(n_theta)] = 1.0
     cov = sparse_solve(state.normal, E).reshape(n, n_theta)
     return np.sqrt(np.abs(np.diag(cov[n - n_theta:])))
-
-
-def keeps_extension(base: Camera, wider: Camera, cost: float, cost_wider: float, centre_sigma: float) -> bool:
-    """Whether the larger lens model (k3, p1, p2) is kept: it must cut the robust cost by EXTEND_GAIN
-    and leave the principal point within its prior (`centre_sigma` of the width) of the base solve.
-    Tangential terms and a shifted centre bend a frame alike; a larger model that moves the centre
-    further is trading the two, not measuring a lens (16 photos at 200 m: p1 -0.012, p2 0.017, the
-    centre 76 px off and the survey placed 12 % small, 16.1 m absolute error; 8.7 m with the base)."""
-    moved = math.hypot(wider.cx - base.cx, wider.cy - base.cy)
-    return cost_wider < EXTEND_GAIN * cost and moved <= centre_sigma * base.width
 
 
 def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations: int) -> Tuple[_PoseProblem, _State, Calibration]:

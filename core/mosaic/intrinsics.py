@@ -7,6 +7,7 @@ principal point near the image centre, mild distortion.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Sequence, Tuple
 
@@ -21,6 +22,8 @@ CENTRE = ("cx", "cy")
 MIN_HEADING_SPREAD = 0.4  # 1 - R^2 of the frames' headings: a tenth of them flown the other way, or two
 # perpendicular groups of lines (0.5); a single strip, or lines flown with a locked heading, have about 0
 USUAL_CENTRE_OFFSET = 0.01  # of the image width: how far a camera's principal point usually is from the centre
+EXTEND_GAIN = 0.95  # k3, p1, p2 are kept only when they cut the robust cost by 5 %: the matches'
+# errors are correlated within a pair, so an information criterion over all samples overfits
 
 
 def hold_centre(headings_deg: Sequence[float], position_sigma_px: float, width: int) -> bool:
@@ -88,3 +91,13 @@ def rays(camera: Camera, pixels: np.ndarray) -> np.ndarray:
     """Camera-frame ray directions (z = 1) through raw (distorted) pixels (N, 2)."""
     n = camera.undistort_points(np.asarray(pixels, float).reshape(-1, 2))
     return np.c_[n, np.ones(len(n))]
+
+
+def keeps_extension(base: Camera, wider: Camera, cost: float, cost_wider: float, centre_sigma: float) -> bool:
+    """Whether the larger lens model (k3, p1, p2) is kept: it must cut the robust cost by EXTEND_GAIN
+    and leave the principal point within its prior (`centre_sigma` of the width) of the base solve.
+    Tangential terms and a shifted centre bend a frame alike; a larger model that moves the centre
+    further is trading the two, not measuring a lens (16 photos at 200 m: p1 -0.012, p2 0.017, the
+    centre 76 px off and the survey placed 12 % small, 16.1 m absolute error; 8.7 m with the base)."""
+    moved = math.hypot(wider.cx - base.cx, wider.cy - base.cy)
+    return cost_wider < EXTEND_GAIN * cost and moved <= centre_sigma * base.width
