@@ -123,6 +123,19 @@ def test_cluster_chunks_cover_the_items_in_order_big_first():
     assert len(chunk_sizes(203, 2)) < 30
 
 
+def test_workers_are_spawned_where_the_forkserver_is_not_as_expected(monkeypatch):
+    """The forkserver path uses multiprocessing's private server; a Python without it (or with
+    one already running) gets spawned workers, as dask's default, not an error."""
+    pytest.importorskip("distributed")
+    from multiprocessing import forkserver
+
+    from uavmosaic.core.mosaic import cluster
+
+    monkeypatch.setattr(forkserver, "_forkserver", object())
+    with cluster._forkserver({}) as config:
+        assert config == {}
+
+
 def test_chunked_tasks_resolve_held_results_and_shared_objects():
     """A chunk's items may hold results of other chunks (Held) and shared objects: each item's task
     sees the values, in order; as_done and gather give the same."""

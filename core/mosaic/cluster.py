@@ -377,7 +377,7 @@ def _forkserver(env: dict) -> Iterator[dict]:
     forked) with the workers' environment (`env` and the nannies' pre-spawn variables, read before
     numpy and OpenCV are imported), and stopped on exit. {} (spawn, as dask does by default) where
     there is no forkserver (Windows) or one already runs in this process (its modules and
-    environment are not ours)."""
+    environment are not ours), and where this Python's forkserver lacks the private parts used here."""
     import multiprocessing
 
     import dask
@@ -388,8 +388,8 @@ def _forkserver(env: dict) -> Iterator[dict]:
         return
     from multiprocessing import forkserver
 
-    server = forkserver._forkserver
-    if server._forkserver_pid is not None:
+    server = getattr(forkserver, "_forkserver", None)  # multiprocessing's own server: private, so looked up
+    if server is None or not hasattr(server, "_stop") or getattr(server, "_forkserver_pid", 0) is not None:
         yield {}
         return
     # what a worker imports anyway; distributed's own list (pandas, imported here to name it) is
