@@ -34,7 +34,7 @@ from .composite import frame_outline
 from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, frame_reason, off_nadir_deg, read_frame_meta
-from .matching import PairMatch, build_index, height_from_pairs, match_pair
+from .matching import PairMatch, build_index, height_from_pairs, match_pair, overlap_reach
 from .pipeline import TILTED_DEG, MosaicResult, build_orthomosaic
 from .preview import Preview, reduce_photo, reduced_path, remove_reduced, tiles_folder
 from .solve import anchor, place_frames
@@ -184,8 +184,7 @@ def _candidates(cfg: MosaicConfig, state: LiveState, k: int) -> List[int]:
                           if f.xy is not None else None)
     if f.xy is None or not height:
         return recent
-    reach = 0.75 * height / cam.fx * 0.5 * (cam.width + cam.height)
-    across = 0.75 * height / cam.fx * max(cam.width, cam.height)
+    reach, across = overlap_reach(height, cam)
 
     def dist(i: int) -> float:
         return float(np.hypot(*(state.frames[i].xy - f.xy))) if state.frames[i].xy is not None else np.inf

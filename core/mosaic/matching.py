@@ -59,6 +59,14 @@ class PairMatch:
 NO_POINTS = np.zeros((0, 2))
 
 
+def overlap_reach(height: float, cam) -> Tuple[float, float]:
+    """(radius, across) in metres at flying height `height`: frame centres within `radius` (three
+    quarters of the footprint's mean side) can overlap whatever the heading; the next line of a
+    sidelap of 25-40 % lies beyond it, within `across` (three quarters of the footprint's long side)."""
+    metres_px = height / cam.fx
+    return 0.75 * metres_px * 0.5 * (cam.width + cam.height), 0.75 * metres_px * max(cam.width, cam.height)
+
+
 def candidate_pairs(n_frames: int, usable: Sequence[bool], neighbours: int,
                     xy: Optional[np.ndarray], radius: Optional[float],
                     across: Optional[float] = None) -> List[Tuple[int, int]]:

@@ -23,7 +23,7 @@ from .config import MosaicConfig
 from .features import Features, extract
 from .frames import Frame, Survey, load_survey, off_nadir_deg
 from .matching import (NO_POINTS, PairMatch, bridge_pairs, build_index, candidate_pairs, height_from_pairs, match_pair,
-                       overlap_query, prior_to_ground)
+                       overlap_query, overlap_reach, prior_to_ground)
 from .report import run_report
 from .tiles import composite_tiled
 from .solve import FrameGcp, Solution, gcp_observations, gcp_residuals, place_frames
@@ -176,11 +176,7 @@ def pairs_to_match(cfg: MosaicConfig, frames: List[Frame], usable: List[bool], c
     if not (any(f.xy is not None for f in frames) and heights):
         return candidate_pairs(n, usable, cfg.neighbours, None, None)
     xy = _positions(frames)
-    metres_px = np.median(heights) / cam.fx
-    radius = 0.75 * metres_px * 0.5 * (cam.width + cam.height)  # centres this close can overlap, whatever the heading
-    # the other lines' frames, found by nearness (n bound them), within three quarters of the footprint's
-    # long side: lines flown across it at a sidelap of 30-40 % lie beyond `radius`
-    across = 0.75 * metres_px * max(cam.width, cam.height)
+    radius, across = overlap_reach(float(np.median(heights)), cam)
     usable_xy = [u and f.xy is not None for u, f in zip(usable, frames)]
     pairs_idx = candidate_pairs(n, usable_xy, cfg.neighbours, np.nan_to_num(xy), radius, across)
     seq = candidate_pairs(n, usable, min(cfg.neighbours, 2), None, None)
