@@ -60,6 +60,7 @@ def flight_config(seed: int, wide: bool) -> tuple:
 def simulate(work: Path, seed: int, wide: bool) -> Path:
     """The seed's flight under `work` (simulated once; XMP dropped where drawn)."""
     from uavmosaic.core import simulation as sim
+    from uavmosaic.core.simulation.jpeg import drop_xmp
 
     cfg, no_xmp = flight_config(seed, wide)
     out = work / f"{'wide' if wide else 'flight'}_{seed}"
@@ -67,21 +68,8 @@ def simulate(work: Path, seed: int, wide: bool) -> Path:
         sim.run_simulation(sim.SimulationConfig(**cfg), out)
         if no_xmp:
             for p in (out / "images").glob("*.jpg"):
-                _drop_xmp(p)
+                drop_xmp(p)
     return out
-
-
-def _drop_xmp(path: Path) -> None:
-    """The photo without its XMP packet (as most drones but DJI's write it), EXIF and pixels untouched."""
-    data = path.read_bytes()
-    pos, parts = 2, [data[:2]]
-    while data[pos] == 0xFF and data[pos + 1] != 0xDA:
-        n = int.from_bytes(data[pos + 2:pos + 4], "big")
-        segment = data[pos:pos + 2 + n]
-        if not (data[pos + 1] == 0xE1 and segment[4:33] == b"http://ns.adobe.com/xap/1.0/\x00"):
-            parts.append(segment)
-        pos += 2 + n
-    path.write_bytes(b"".join(parts) + data[pos:])
 
 
 def run(out: Path, label: str) -> dict:
@@ -108,7 +96,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs=2, default=[1, 24], metavar=("FIRST", "LAST"))
     ap.add_argument("--work", default=str(Path(tempfile.gettempdir()) / "uavmosaic-bench-random"))
     ap.add_argument("--checkout", default=str(ROOT), help="the plugin checkout to run (default: this one)")
-    ap.add_argument("--wide", action="store_true", help="wider ranges (50-1000 m, 25 % sidelap, 5 lines)")
+    ap.add_argument("--wide", action="store_true", help="wider ranges (50-1000 m, 25 %% sidelap, 5 lines)")
     args = ap.parse_args()
     _import_package(Path(args.checkout))
     work = Path(args.work)

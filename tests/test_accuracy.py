@@ -20,6 +20,7 @@ from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.intrinsics import hold_centre
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.mosaic.report import MosaicReport
+from uavmosaic.core.simulation.jpeg import drop_xmp
 
 FLAT = dict(width=480, height=360, lines=2, frames_per_line=6, buildings=0, terrain_relief_m=0.0, water=False,
             seed=8, k1=-0.12, k2=0.05, k3=0.0, p1=0.0, p2=0.0)
@@ -153,7 +154,6 @@ def test_photos_without_recorded_height_still_match_across_lines(tmp_path):
     """Without a recorded height the footprint, and so the other lines' frames to match, comes from the
     sequence pairs' image shift against their GPS shift. Before, only the sequence window was matched
     (40 pairs across lines, at the turns; now 68) and the written mosaic was 1.37 GSD off (now 0.91, PyPI)."""
-    from test_orientation import drop_xmp
     from uavmosaic.core.simulation import Truth
 
     flight = sim.run_simulation(sim.SimulationConfig(**NO_XMP), tmp_path / "flight")

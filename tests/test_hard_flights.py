@@ -2,7 +2,6 @@
 the usual pair radius leaves apart (both stacks; the written raster against the simulator's truth)."""
 from __future__ import annotations
 
-import struct
 from pathlib import Path
 
 import cv2
@@ -17,27 +16,18 @@ from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.matching import bridge_pairs
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.registry import detector
+from uavmosaic.core.simulation.jpeg import drop_xmp, segments
 
 HAZE = 0.4  # contrast left: haze, overcast light or a dull field
-
-
-def _segments(data: bytes):
-    """(marker, segment bytes) of a JPEG up to its start of scan, and the rest (the scan onwards)."""
-    pos, out = 2, []
-    while data[pos] == 0xFF and data[pos + 1] != 0xDA:
-        n = struct.unpack(">H", data[pos + 2:pos + 4])[0]
-        out.append((data[pos + 1], data[pos:pos + 2 + n]))
-        pos += 2 + n
-    return out, data[pos:]
 
 
 def hazy(path: Path, contrast: float = HAZE) -> None:
     """The photo with its contrast cut to `contrast` about its mean, its EXIF and XMP kept."""
     img = cv2.imread(str(path), cv2.IMREAD_COLOR | cv2.IMREAD_IGNORE_ORIENTATION).astype(np.float32)
     flat = np.clip(img.mean() + (img - img.mean()) * contrast, 0, 255).astype(np.uint8)
-    tags, _ = _segments(path.read_bytes())
-    coded, scan = _segments(cv2.imencode(".jpg", flat, [cv2.IMWRITE_JPEG_QUALITY, 92])[1].tobytes())
-    keep = [s for m, s in tags if 0xE1 <= m <= 0xEF] + [s for m, s in coded if not 0xE1 <= m <= 0xEF]
+    tags, _ = segments(path.read_bytes())
+    coded, scan = segments(cv2.imencode(".jpg", flat, [cv2.IMWRITE_JPEG_QUALITY, 92])[1].tobytes())
+    keep = [s for s in tags if 0xE1 <= s[1] <= 0xEF] + [s for s in coded if not 0xE1 <= s[1] <= 0xEF]
     path.write_bytes(b"\xff\xd8" + b"".join(keep) + scan)
 
 
@@ -84,7 +74,6 @@ def test_bridge_pairs_join_segments_only() -> None:
 
 def _mosaic_without_xmp(cfg: "sim.SimulationConfig", tmp_path: Path):
     """The written raster's accuracy for the flight `cfg` with its XMP dropped, mosaicked with the defaults."""
-    from test_orientation import drop_xmp
 
     flight = sim.run_simulation(cfg, tmp_path / "flight")
     for p in Path(flight.images_dir).glob("*.jpg"):

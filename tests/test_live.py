@@ -16,6 +16,7 @@ from uavmosaic.core.io.watch import FolderWatcher
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.live import LiveConfig, run_live
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+from uavmosaic.core.simulation.jpeg import drop_xmp
 
 FLIGHT = dict(width=480, height=360, lines=2, frames_per_line=8, buildings=8, seed=7, water=False,
               terrain_relief_m=0.0)
@@ -243,7 +244,6 @@ def test_photos_without_recorded_height_match_the_other_line(flight, tmp_path: P
     """Photos without XMP (no relative altitude): the other line's frames are matched too, within the
     overlap reach of the flying height the verified pairs so far give (before, only the last
     `neighbours` frames to arrive)."""
-    from test_orientation import drop_xmp
 
     from uavmosaic.core.mosaic import live
 
@@ -266,7 +266,6 @@ def test_a_line_beyond_the_pair_radius_is_placed_in_the_preview(tmp_path: Path):
     mean footprint side, so the third line matched nothing of the second and waited to the end (16 of
     24 frames placed live); each frame with no earlier line's frame within reach now takes its nearest
     within three quarters of the footprint's long side, as the batch pairs do."""
-    from test_orientation import drop_xmp
 
     from uavmosaic.core.mosaic import live
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import shutil
 import struct
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Callable
 
 import cv2
 import numpy as np
@@ -19,23 +19,10 @@ from uavmosaic.core.io.metadata import read_photo_meta
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.features import read_gray, read_rgb
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
+from uavmosaic.core.simulation.jpeg import rewrite_segments
 
 FLIGHT = dict(seed=11, width=320, height=240, lines=1, frames_per_line=6, buildings=3, water=False)
 ROTATED = 6  # "the 0th row is the visual right-hand side": a viewer turns it 90 degrees clockwise
-
-
-def _rewrite_segments(path: Path, change: Callable[[bytes], Optional[bytes]]) -> None:
-    """Pass each JPEG segment before the image data through `change` (None drops it); the entropy-coded
-    stream is kept byte for byte."""
-    data = path.read_bytes()
-    pos, parts = 2, [data[:2]]
-    while data[pos] == 0xFF and data[pos + 1] != 0xDA:  # segments up to the start of scan
-        n = struct.unpack(">H", data[pos + 2:pos + 4])[0]
-        segment = change(data[pos:pos + 2 + n])
-        if segment is not None:
-            parts.append(segment)
-        pos += 2 + n
-    path.write_bytes(b"".join(parts) + data[pos:])
 
 
 def rewrite_exif(path: Path, edit: Callable[[Image.Exif], None]) -> None:
@@ -51,14 +38,7 @@ def rewrite_exif(path: Path, edit: Callable[[Image.Exif], None]) -> None:
         if segment[1] == 0xE1 and segment[4:10] == b"Exif\x00\x00":
             return segment[:2] + struct.pack(">H", len(payload) + 2) + payload
         return segment
-    _rewrite_segments(path, change)
-
-
-def drop_xmp(path: Path) -> None:
-    """Remove the photo's XMP packet (DJI's relative altitude and gimbal attitude), as most other
-    drones' photos lack it; EXIF and pixels untouched."""
-    _rewrite_segments(path, lambda seg: None if seg[1] == 0xE1 and seg[4:33] == b"http://ns.adobe.com/xap/1.0/\x00"
-                      else seg)
+    rewrite_segments(path, change)
 
 
 def tag_orientation(path: Path, orientation: int) -> None:

@@ -16,6 +16,7 @@ from uavmosaic.core.io.metadata import PhotoMeta, capture_order, read_photo_meta
 from uavmosaic.core.mosaic.config import MosaicConfig
 from uavmosaic.core.mosaic.pipeline import build_orthomosaic
 from uavmosaic.core.navigation.tracking import flight_photos
+from uavmosaic.core.simulation.jpeg import drop_xmp
 
 FLIGHT = dict(seed=5, width=320, height=240, lines=2, frames_per_line=7, buildings=3, water=False)
 
@@ -48,7 +49,6 @@ def test_subsecond_time_is_read(tmp_path: Path) -> None:
 def renamed(tmp_path_factory: pytest.TempPathFactory):
     """(the simulated flight's photos, the same photos renamed in a shuffled order, XMP dropped from both:
     without a recorded height the sequence alone picks the first pairs matched)."""
-    from test_orientation import drop_xmp
 
     flight = sim.run_simulation(sim.SimulationConfig(**FLIGHT), tmp_path_factory.mktemp("seq") / "flight")
     photos = sorted(Path(flight.images_dir).glob("*.jpg"))

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from test_orientation import drop_xmp
+from uavmosaic.core.simulation.jpeg import drop_xmp
 from uavmosaic.core import simulation as sim
 from uavmosaic.core.io.metadata import XMP_HEADER, insert_app1, read_photo_meta
 from uavmosaic.core.mosaic import transforms
