@@ -8,7 +8,8 @@ an unknown lens, buildings up to 15-20 % of the height, terrain, water, GPS nois
 attitude error or none, a wrong EXIF focal length, and for a quarter of them no XMP at all.
 No camera file. Prints per flight the frames placed, the pairs, the relative error of the written
 GeoTIFF against the truth orthophoto (RMSE and median, in GSD; the RMSE takes in the lean of
-buildings, the median is the placement), the absolute error and the CPU time; then the means.
+buildings, the median is the placement), the absolute error, the CPU time and the lens used (solved,
+or EXIF where self-calibration fell back); then the means.
 
 `--checkout PATH` runs another checkout of the plugin on the same flights (the flights are
 simulated once per work folder and seed): the same-run comparison of two versions. Asserts nothing.
@@ -86,9 +87,10 @@ def run(out: Path, label: str) -> dict:
     cpu = time.process_time() - cpu
     acc = raster_accuracy(res.output, out / "truth" / "orthophoto.tif")
     report = json.loads(Path(res.report).read_text())
+    calibration = report.get("calibration") or {}
     return {"placed": res.placed, "frames": len(report["frames"]), "pairs": len(report["pairs"]),
             "rel": acc.relative_rmse_gsd, "median": acc.relative_median_m / acc.gsd_m, "abs": acc.absolute_rmse_m,
-            "cpu": cpu}
+            "cpu": cpu, "lens": "solved" if calibration.get("solved") else "EXIF" if calibration else "-"}
 
 
 def main() -> None:
@@ -103,7 +105,7 @@ def main() -> None:
     work.mkdir(parents=True, exist_ok=True)
     label = Path(args.checkout).resolve().name
     print(f"checkout {Path(args.checkout).resolve()}")
-    print(f"{'seed':>4} {'placed':>7} {'pairs':>5} {'rel GSD':>7} {'median':>6} {'abs m':>6} {'cpu s':>6}")
+    print(f"{'seed':>4} {'placed':>7} {'pairs':>5} {'rel GSD':>7} {'median':>6} {'abs m':>6} {'cpu s':>6} lens")
     rows = []
     for seed in range(args.seeds[0], args.seeds[1] + 1):
         r = run(simulate(work, seed, args.wide), label)
@@ -112,12 +114,13 @@ def main() -> None:
             continue
         rows.append(r)
         print(f"{seed:>4} {r['placed']:>3}/{r['frames']:<3} {r['pairs']:5d} {r['rel']:7.2f} {r['median']:6.2f} "
-              f"{r['abs']:6.2f} {r['cpu']:6.1f}", flush=True)
+              f"{r['abs']:6.2f} {r['cpu']:6.1f} {r['lens']}", flush=True)
     if rows:
         mean = {k: statistics.mean(r[k] for r in rows) for k in ("rel", "median", "abs", "cpu")}
         bad = sum(math.isfinite(r["rel"]) and r["rel"] > 2.0 for r in rows)
         print(f"mean of {len(rows)}: rel {mean['rel']:.2f} GSD, median {mean['median']:.2f} GSD, abs {mean['abs']:.2f} m, "
-              f"cpu {mean['cpu']:.1f} s; {bad} above 2 GSD; {sum(r['placed'] < r['frames'] for r in rows)} with frames skipped")
+              f"cpu {mean['cpu']:.1f} s; {bad} above 2 GSD; {sum(r['placed'] < r['frames'] for r in rows)} with frames skipped; "
+              f"{sum(r['lens'] == 'EXIF' for r in rows)} with the lens fallen back to EXIF")
 
 
 if __name__ == "__main__":
