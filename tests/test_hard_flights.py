@@ -74,7 +74,6 @@ def test_bridge_pairs_join_segments_only() -> None:
 
 def _mosaic_without_xmp(cfg: "sim.SimulationConfig", tmp_path: Path):
     """The written raster's accuracy for the flight `cfg` with its XMP dropped, mosaicked with the defaults."""
-
     flight = sim.run_simulation(cfg, tmp_path / "flight")
     for p in Path(flight.images_dir).glob("*.jpg"):
         drop_xmp(p)

@@ -244,7 +244,6 @@ def test_photos_without_recorded_height_match_the_other_line(flight, tmp_path: P
     """Photos without XMP (no relative altitude): the other line's frames are matched too, within the
     overlap reach of the flying height the verified pairs so far give (before, only the last
     `neighbours` frames to arrive)."""
-
     from uavmosaic.core.mosaic import live
 
     folder = tmp_path / "photos"
@@ -266,7 +265,6 @@ def test_a_line_beyond_the_pair_radius_is_placed_in_the_preview(tmp_path: Path):
     mean footprint side, so the third line matched nothing of the second and waited to the end (16 of
     24 frames placed live); each frame with no earlier line's frame within reach now takes its nearest
     within three quarters of the footprint's long side, as the batch pairs do."""
-
     from uavmosaic.core.mosaic import live
 
     flight = sim.run_simulation(sim.SimulationConfig(

@@ -49,7 +49,6 @@ def test_subsecond_time_is_read(tmp_path: Path) -> None:
 def renamed(tmp_path_factory: pytest.TempPathFactory):
     """(the simulated flight's photos, the same photos renamed in a shuffled order, XMP dropped from both:
     without a recorded height the sequence alone picks the first pairs matched)."""
-
     flight = sim.run_simulation(sim.SimulationConfig(**FLIGHT), tmp_path_factory.mktemp("seq") / "flight")
     photos = sorted(Path(flight.images_dir).glob("*.jpg"))
     for p in photos:
