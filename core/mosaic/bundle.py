@@ -501,7 +501,8 @@ def _self_calibrate(pb: _PoseProblem, start: _State, lens: LensModel, iterations
     if not finite or not np.all(np.isfinite(sig)):
         why = "the camera solve diverged"
     elif cost1 > ACCEPT_GAIN * cost0:
-        why = f"it did not lower the residuals clearly (robust cost {cost0:.0f} -> {cost1:.0f})"
+        why = (f"it did not lower the residuals clearly (robust cost {cost0:.0f} -> {cost1:.0f}, "
+               f"{100 * (cost1 / cost0 - 1):+.1f} %; a solved lens must cut it by {100 * (1 - ACCEPT_GAIN):.0f} %)")
     elif abs(lens.camera(state.theta).fx / lens.start.fx - 1.0) > 2 * lens.focal_sigma:
         why = (f"the focal length went {100 * (lens.camera(state.theta).fx / lens.start.fx - 1):+.0f} % from the "
                f"EXIF value, beyond the {200 * lens.focal_sigma:.0f} % a camera's EXIF focal length is off")
@@ -576,7 +577,8 @@ def refine_poses(pairs: Sequence[PairMatch], priors: Sequence[Prior], initial: D
                 state = _solve_poses(pb, state.q, iterations)
     if terrain_cell and calibration is not None and calibration.camera is None:
         log.warning("terrain not modelled: without a calibrated camera the unmodelled lens distortion would "
-                    "bend the ground into a dome, so the mosaic is planar")
+                    "bend the ground into a dome, so the mosaic is planar; a camera file (CAMERA, e.g. from "
+                    "uavmosaic:calibrate_chessboard, or CAMERA_OUT of a flight that solved it) lets it be modelled")
         terrain_cell = None
     heights_field, grid = None, None
     if terrain_cell:
